@@ -1,0 +1,72 @@
+// Route and bore-mesh building on a long generated route (issue 2: 1,000 fittings < 1 s).
+// Run: build/bench/pipeclimb_bench --benchmark_filter=Route
+#include <benchmark/benchmark.h>
+
+#include "geometry/bore.h"
+#include "network/route.h"
+
+namespace {
+
+using pipeclimb::network::JsonDoc;
+
+// A meander in the horizontal plane with NPS 10 Sch 40 LR elbows, 3D bends and a tee every
+// 50 fittings: `n` fittings in all.
+std::string MeanderJson(int n) {
+  nlohmann::json route = nlohmann::json::array();
+  const char* turns[] = {"+y", "+x", "-y", "+x"};
+  int k = 0;
+  for (int i = 0; route.size() < static_cast<size_t>(n); ++i) {
+    if (i % 25 == 24) {
+      route.push_back({{"type", "tee"}, {"branch_toward", "+z"}});
+    } else {
+      route.push_back({{"type", "pipe"}, {"length_mm", 600 + 10 * (i % 7)}});
+    }
+    if (route.size() >= static_cast<size_t>(n)) break;
+    if (i % 2 == 0)
+      route.push_back({{"type", "elbow"}, {"angle_deg", 90}, {"toward", turns[k++ % 4]}});
+    else
+      route.push_back({{"type", "bend"}, {"angle_deg", 90}, {"radius_d", 3}, {"toward", turns[k++ % 4]}});
+  }
+  nlohmann::json net = {{"format", "pipeclimb-network/1"},
+                        {"name", "meander"},
+                        {"pipe", {{"nps", "10"}, {"schedule", "40"}}},
+                        {"start", {{"point_mm", {0, 0, 0}}, {"direction", "+x"}}},
+                        {"route", route}};
+  return net.dump();
+}
+
+void BM_Route1000(benchmark::State& state) {
+  const std::string text = MeanderJson(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+    benchmark::DoNotOptimize(route.length());
+  }
+}
+BENCHMARK(BM_Route1000)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_RouteAndBoreMesh1000(benchmark::State& state) {
+  const std::string text = MeanderJson(static_cast<int>(state.range(0)));
+  size_t faces = 0;
+  for (auto _ : state) {
+    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+    pipeclimb::geometry::Bore bore(route);
+    faces = bore.RouteStats().faces;
+    benchmark::DoNotOptimize(faces);
+  }
+  state.counters["faces"] = static_cast<double>(faces);
+}
+BENCHMARK(BM_RouteAndBoreMesh1000)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_AabbTreeBuild1000(benchmark::State& state) {
+  const std::string text = MeanderJson(1000);
+  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+  for (auto _ : state) {
+    pipeclimb::geometry::Bore bore(route);
+    bore.BuildTree();
+  }
+}
+BENCHMARK(BM_AabbTreeBuild1000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,15 @@
+// One Setup<Verb> per subcommand (each in its own file). Setup registers the subcommand and
+// stores the function that runs it in `*run`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace pipeclimb::cli {
+
+using Runner = std::function<int()>;
+
+void SetupInfo(CLI::App& app, Runner* run);
+void SetupExport(CLI::App& app, Runner* run);
+
+}  // namespace pipeclimb::cli

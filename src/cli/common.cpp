@@ -1,0 +1,102 @@
+#include "cli/common.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace pipeclimb::cli {
+
+int Guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const InputError& e) {
+    std::cerr << "pipeclimb: error: " << e.what() << "\n";
+    return kInvalidInput;
+  } catch (const std::exception& e) {
+    std::cerr << "pipeclimb: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+}
+
+network::Route LoadRoute(const std::string& path) {
+  return network::Route(network::LoadNetwork(path));
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" +
+                                         std::to_string(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+      throw std::runtime_error(path + ": cannot write the file");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot write the file (" + ec.message() + ")");
+  }
+}
+
+void Table::Print(std::ostream& os) const {
+  std::vector<size_t> width(header_.size(), 0);
+  auto measure = [&](const std::vector<std::string>& row) {
+    for (size_t i = 0; i < row.size() && i < width.size(); ++i) {
+      // Count UTF-8 code points, not bytes, so that "°" takes one column.
+      size_t n = 0;
+      for (unsigned char c : row[i]) n += (c & 0xC0) != 0x80;
+      width[i] = std::max(width[i], n);
+    }
+  };
+  measure(header_);
+  for (const auto& r : rows_) measure(r);
+  auto print = [&](const std::vector<std::string>& row) {
+    for (size_t i = 0; i < row.size(); ++i) {
+      size_t n = 0;
+      for (unsigned char c : row[i]) n += (c & 0xC0) != 0x80;
+      os << row[i];
+      if (i + 1 < row.size()) os << std::string(width[i] - n + 2, ' ');
+    }
+    os << "\n";
+  };
+  print(header_);
+  size_t total = 0;
+  for (size_t w : width) total += w + 2;
+  os << std::string(total > 2 ? total - 2 : 0, '-') << "\n";
+  for (const auto& r : rows_) print(r);
+}
+
+std::string Fixed(double v, int decimals) {
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.00"
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(decimals) << v;
+  return os.str();
+}
+
+std::string VecStr(const network::Vec3& v, int decimals) {
+  return "(" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
+         Fixed(v.z(), decimals) + ")";
+}
+
+double Round(double v, int decimals) {
+  double f = std::pow(10.0, decimals);
+  double r = std::round(v * f) / f;
+  return r == 0 ? 0.0 : r;
+}
+
+nlohmann::json VecJson(const network::Vec3& v, int decimals) {
+  return nlohmann::json::array({Round(v.x(), decimals), Round(v.y(), decimals), Round(v.z(), decimals)});
+}
+
+}  // namespace pipeclimb::cli

@@ -1,0 +1,46 @@
+// Shared pieces of the subcommands: exit codes, loading networks, error reporting, output files.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "network/route.h"
+
+namespace pipeclimb::cli {
+
+/// Exit codes for every command (SPEC.md §3).
+enum ExitCode : int { kOk = 0, kCheckFailed = 1, kInvalidInput = 2, kInternal = 3 };
+
+/// Runs `body`, mapping InputError to exit 2 and any other exception to exit 3, with the
+/// message on stderr.
+int Guarded(const std::function<int()>& body);
+
+/// Loads, validates and builds the route of a network file (throws InputError).
+network::Route LoadRoute(const std::string& path);
+
+/// Writes `content` to `path` through a temporary file and a rename (throws on failure).
+void WriteFileAtomic(const std::string& path, const std::string& content);
+
+/// Fixed-width text table with a header row.
+class Table {
+ public:
+  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
+  void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  void Print(std::ostream& os) const;
+
+ private:
+  std::vector<std::string> header_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+std::string Fixed(double v, int decimals);
+std::string VecStr(const network::Vec3& v, int decimals);
+nlohmann::json VecJson(const network::Vec3& v, int decimals);
+/// Rounds to `decimals` places (for stable JSON output).
+double Round(double v, int decimals);
+
+}  // namespace pipeclimb::cli

@@ -1,0 +1,491 @@
+// The only translation unit that includes CGAL (STYLE.md): bore meshes, AABB tree, mesh IO.
+#include "geometry/bore.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/helpers.h>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace pipeclimb::geometry {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using VI = Mesh::Vertex_index;
+using FI = Mesh::Face_index;
+using network::FittingType;
+using network::Frame;
+using network::Route;
+
+Point P(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
+Vec3 V(const Point& p) { return Vec3(p.x(), p.y(), p.z()); }
+
+std::vector<Vec3> RingPoints(const Vec3& c, const Frame& f, double r, int n) {
+  std::vector<Vec3> pts(n);
+  for (int k = 0; k < n; ++k) {
+    double th = 2 * M_PI * k / n;
+    pts[k] = c + r * (std::cos(th) * f.e1 + std::sin(th) * f.e2);
+  }
+  return pts;
+}
+
+// Collects faces into one Surface_mesh with per-face fitting index and port flag. Joint rings
+// are created once and shared by the fittings on both sides of the joint.
+class Sink {
+ public:
+  Sink(const Route& route, int n) : route_(route), n_(n) {
+    fitting_ = mesh.add_property_map<FI, int>("f:fitting", -1).first;
+    port_ = mesh.add_property_map<FI, bool>("f:port", false).first;
+  }
+
+  Mesh mesh;
+
+  VI Vertex(const Vec3& p) { return mesh.add_vertex(P(p)); }
+  void Face(VI a, VI b, VI c, int fit, bool is_port) {
+    FI f = mesh.add_face(a, b, c);
+    if (f == Mesh::null_face())
+      throw std::runtime_error("bore mesh: could not add a face (non-manifold) in route[" +
+                               std::to_string(fit) + "]");
+    fitting_[f] = fit;
+    port_[f] = is_port;
+  }
+  std::vector<VI> Ring(const std::vector<Vec3>& pts) {
+    std::vector<VI> ring;
+    ring.reserve(pts.size());
+    for (const auto& p : pts) ring.push_back(Vertex(p));
+    return ring;
+  }
+  const std::vector<VI>& JointRing(int j) {
+    auto it = rings_.find(j);
+    if (it != rings_.end()) return it->second;
+    return rings_[j] = Ring(JointRingPoints(j));
+  }
+  std::vector<Vec3> JointRingPoints(int j) const {
+    const network::Joint& jt = route_.joints()[j];
+    return RingPoints(jt.p, jt.f, jt.bore_radius, n_);
+  }
+  // Wall between ring a and the ring b after it along the route; normals point outwards.
+  void Strip(const std::vector<VI>& a, const std::vector<VI>& b, int fit) {
+    for (int k = 0; k < n_; ++k) {
+      int k1 = (k + 1) % n_;
+      Face(a[k], a[k1], b[k1], fit, false);
+      Face(a[k], b[k1], b[k], fit, false);
+    }
+  }
+  // Planar disc over a ring; `at_end` means the outward normal is along the route direction.
+  void Disc(const std::vector<VI>& ring, const Vec3& center, bool at_end, int fit, bool is_port) {
+    VI c = Vertex(center);
+    for (int k = 0; k < n_; ++k) {
+      int k1 = (k + 1) % n_;
+      if (at_end)
+        Face(c, ring[k], ring[k1], fit, is_port);
+      else
+        Face(c, ring[k1], ring[k], fit, is_port);
+    }
+  }
+  void Fan(const std::vector<VI>& ring, VI apex, int fit) {
+    for (int k = 0; k < n_; ++k) Face(apex, ring[k], ring[(k + 1) % n_], fit, false);
+  }
+  void CopyFace(const Mesh& src, FI f, std::map<VI, VI>& vmap,
+                const std::map<std::array<double, 3>, VI>& shared, int fit, bool is_port) {
+    std::array<VI, 3> vs;
+    int i = 0;
+    for (VI v : CGAL::vertices_around_face(src.halfedge(f), src)) {
+      auto it = vmap.find(v);
+      if (it == vmap.end()) {
+        const Point& p = src.point(v);
+        auto sh = shared.find({p.x(), p.y(), p.z()});
+        VI nv = sh != shared.end() ? sh->second : mesh.add_vertex(p);
+        it = vmap.emplace(v, nv).first;
+      }
+      vs[i++] = it->second;
+    }
+    Face(vs[0], vs[1], vs[2], fit, is_port);
+  }
+
+  Mesh::Property_map<FI, int> fitting_;
+  Mesh::Property_map<FI, bool> port_;
+
+ private:
+  const Route& route_;
+  int n_;
+  std::map<int, std::vector<VI>> rings_;
+};
+
+// A closed straight cylinder between two rings of the same frame (for the tee's corefinement).
+Mesh ClosedTube(const std::vector<Vec3>& a, const Vec3& ca, const std::vector<Vec3>& b,
+                const Vec3& cb) {
+  Mesh m;
+  const int n = static_cast<int>(a.size());
+  std::vector<VI> ra, rb;
+  for (const auto& p : a) ra.push_back(m.add_vertex(P(p)));
+  for (const auto& p : b) rb.push_back(m.add_vertex(P(p)));
+  VI va = m.add_vertex(P(ca)), vb = m.add_vertex(P(cb));
+  for (int k = 0; k < n; ++k) {
+    int k1 = (k + 1) % n;
+    m.add_face(ra[k], ra[k1], rb[k1]);
+    m.add_face(ra[k], rb[k1], rb[k]);
+    m.add_face(va, ra[k1], ra[k]);
+    m.add_face(vb, rb[k], rb[k1]);
+  }
+  return m;
+}
+
+struct PortPlane {
+  Vec3 c, n;
+  double r;
+  bool keep;  // kept as a port face (open end) rather than replaced by a joint
+};
+
+}  // namespace
+
+struct Bore::Impl {
+  const Route* route = nullptr;
+  MeshOptions options;
+  int n = 0;
+  std::vector<Mesh> fitting_meshes;
+  Mesh route_mesh;
+  // Query structures, built on first use.
+  using Tri = K::Triangle_3;
+  using TriIt = std::vector<Tri>::const_iterator;
+  using Prim = CGAL::AABB_triangle_primitive<K, TriIt>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Prim>>;
+  mutable std::once_flag tree_once;
+  mutable std::vector<Tri> wall;
+  mutable std::vector<int> wall_fitting;
+  mutable std::unique_ptr<Tree> tree;
+  mutable std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> inside;
+
+  // Arc rings: sagitta of the extrados line within half the tolerance.
+  int ArcSteps(const network::Segment& seg) const {
+    double reach = seg.radius + std::max(seg.r0, seg.r1);
+    double half = 0.5 * options.tolerance_mm;
+    double dphi = 2 * std::acos(std::max(-1.0, 1 - half / reach));
+    return std::max(2, static_cast<int>(std::ceil(seg.angle_rad / dphi)));
+  }
+
+  void EmitFitting(Sink& s, int i) const {
+    const auto& net = route->network();
+    const network::Fitting& f = net.fittings[i];
+    const network::FittingGeom& g = route->fittings()[i];
+    const auto& segs = route->segments();
+    switch (f.type) {
+      case FittingType::kPipe:
+      case FittingType::kReducer: {
+        std::vector<VI> a = s.JointRing(i);
+        s.Strip(a, s.JointRing(i + 1), i);
+        break;
+      }
+      case FittingType::kElbow:
+      case FittingType::kBend: {
+        const network::Segment& seg = segs[g.first_segment];
+        const int m = ArcSteps(seg);
+        std::vector<VI> prev = s.JointRing(i);
+        for (int k = 1; k <= m; ++k) {
+          std::vector<VI> ring;
+          if (k == m) {
+            ring = s.JointRing(i + 1);
+          } else {
+            network::Pose pose = network::SegmentPose(seg, seg.length * k / m);
+            ring = s.Ring(RingPoints(pose.p, pose.f, pose.bore_radius, n));
+          }
+          s.Strip(prev, ring, i);
+          prev = ring;
+        }
+        break;
+      }
+      case FittingType::kCap: {
+        // Straight flange, then a 2:1 semi-ellipsoidal head of depth r/2 ending at E.
+        const network::Joint& in = route->joints()[i];
+        const double r = in.bore_radius, a = 0.5 * r;
+        const double flange = f.length_mm - a;
+        std::vector<VI> prev = s.JointRing(i);
+        const Vec3 head0 = in.p + flange * in.f.t;
+        if (flange > 1e-9) {
+          std::vector<VI> ring = s.Ring(RingPoints(head0, in.f, r, n));
+          s.Strip(prev, ring, i);
+          prev = ring;
+        }
+        // Ellipse x = r cos(psi), z = a sin(psi); steps keep the sagitta within half the
+        // tolerance at the tightest curvature radius (a^2 / r).
+        double rho_min = a * a / r;
+        double dpsi = 2 * std::acos(std::max(-1.0, 1 - 0.5 * options.tolerance_mm / rho_min));
+        int q = std::max(3, static_cast<int>(std::ceil(0.5 * M_PI / std::min(dpsi, 0.5))));
+        for (int j = 1; j < q; ++j) {
+          double psi = 0.5 * M_PI * j / q;
+          std::vector<VI> ring =
+              s.Ring(RingPoints(head0 + a * std::sin(psi) * in.f.t, in.f, r * std::cos(psi), n));
+          s.Strip(prev, ring, i);
+          prev = ring;
+        }
+        s.Fan(prev, s.Vertex(head0 + a * in.f.t), i);
+        break;
+      }
+      case FittingType::kTee:
+        EmitTee(s, i);
+        break;
+    }
+  }
+
+  // The tee's bore: union of the run and branch cylinders (CGAL corefinement).
+  void EmitTee(Sink& s, int i) const {
+    const network::Fitting& f = route->network().fittings[i];
+    const network::FittingGeom& g = route->fittings()[i];
+    const network::Joint& in = route->joints()[i];
+    const network::Joint& out = route->joints()[i + 1];
+    const double r_run = in.bore_radius, r_b = f.branch.bore_radius_mm();
+    const double C = f.length_mm, M = f.outlet_mm;
+    const Vec3 run_end = g.tee_center + C * g.run_dir;
+    const Vec3 branch_end = g.tee_center + M * g.branch_dir;
+
+    std::vector<Vec3> run_a = s.JointRingPoints(i);
+    std::vector<Vec3> run_b =
+        f.follow_branch ? RingPoints(run_end, in.f, r_run, n) : s.JointRingPoints(i + 1);
+    Frame bf;
+    if (f.follow_branch) {
+      bf = out.f;
+    } else {
+      bf.t = g.branch_dir;
+      bf.e1 = g.run_dir;
+      bf.e2 = bf.t.cross(bf.e1);
+    }
+    std::vector<Vec3> br_b = f.follow_branch ? s.JointRingPoints(i + 1)
+                                             : RingPoints(branch_end, bf, r_b, n);
+    std::vector<Vec3> br_a = RingPoints(g.tee_center, bf, r_b, n);
+
+    Mesh run = ClosedTube(run_a, in.p, run_b, run_end);
+    Mesh branch = ClosedTube(br_a, g.tee_center, br_b, branch_end);
+    Mesh tee;
+    if (!PMP::corefine_and_compute_union(run, branch, tee))
+      throw std::runtime_error("bore mesh: the union of the tee's run and branch failed at route[" +
+                               std::to_string(i) + "]");
+
+    std::vector<PortPlane> planes = {
+        {in.p, -in.f.t, r_run, false},
+        {run_end, g.run_dir, r_run, f.follow_branch},
+        {branch_end, g.branch_dir, r_b, !f.follow_branch}};
+    std::map<std::array<double, 3>, VI> shared;
+    auto share = [&](int j) {
+      const std::vector<VI>& ring = s.JointRing(j);
+      for (VI v : ring) {
+        const Point& p = s.mesh.point(v);
+        shared[{p.x(), p.y(), p.z()}] = v;
+      }
+    };
+    share(i);
+    share(i + 1);
+    std::map<VI, VI> vmap;
+    for (FI face : tee.faces()) {
+      int plane = -1;
+      for (int k = 0; k < 3 && plane < 0; ++k) {
+        bool on = true;
+        for (VI v : CGAL::vertices_around_face(tee.halfedge(face), tee)) {
+          Vec3 p = V(tee.point(v));
+          on = on && std::abs(planes[k].n.dot(p - planes[k].c)) < 1e-7 * (1 + planes[k].r) &&
+               (p - planes[k].c).norm() <= planes[k].r * (1 + 1e-9) + 1e-9;
+        }
+        if (on) plane = k;
+      }
+      if (plane >= 0 && !planes[plane].keep) continue;  // replaced by the joint
+      s.CopyFace(tee, face, vmap, shared, i, plane >= 0);
+    }
+  }
+
+  Mesh BuildFittingMesh(int i) const {
+    Sink s(*route, n);
+    EmitFitting(s, i);
+    const auto& joints = route->joints();
+    s.Disc(s.JointRing(i), joints[i].p, false, i, true);
+    if (route->network().fittings[i].type != FittingType::kCap)
+      s.Disc(s.JointRing(i + 1), joints[i + 1].p, true, i, true);
+    return std::move(s.mesh);
+  }
+
+  Mesh BuildRouteMesh() const {
+    Sink s(*route, n);
+    const int count = static_cast<int>(route->fittings().size());
+    for (int i = 0; i < count; ++i) EmitFitting(s, i);
+    const auto& joints = route->joints();
+    s.Disc(s.JointRing(0), joints[0].p, false, 0, true);
+    if (route->network().fittings.back().type != FittingType::kCap)
+      s.Disc(s.JointRing(count), joints[count].p, true, count - 1, true);
+    return std::move(s.mesh);
+  }
+
+  void BuildQueries() const {
+    std::call_once(tree_once, [&] {
+      auto fit = route_mesh.property_map<FI, int>("f:fitting").first;
+      auto port = route_mesh.property_map<FI, bool>("f:port").first;
+      wall.reserve(route_mesh.number_of_faces());
+      for (FI f : route_mesh.faces()) {
+        if (port[f]) continue;
+        auto h = route_mesh.halfedge(f);
+        wall.emplace_back(route_mesh.point(route_mesh.source(h)),
+                          route_mesh.point(route_mesh.target(h)),
+                          route_mesh.point(route_mesh.target(route_mesh.next(h))));
+        wall_fitting.push_back(fit[f]);
+      }
+      tree = std::make_unique<Tree>(wall.begin(), wall.end());
+      tree->accelerate_distance_queries();
+      inside = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(route_mesh);
+    });
+  }
+};
+
+namespace {
+
+MeshStats StatsOf(const Mesh& m) {
+  MeshStats st;
+  st.vertices = m.number_of_vertices();
+  st.faces = m.number_of_faces();
+  st.closed = CGAL::is_closed(m);
+  st.manifold = true;
+  for (VI v : m.vertices())
+    if (PMP::is_non_manifold_vertex(v, m)) st.manifold = false;
+  if (st.closed && st.faces > 0) {
+    st.outward = PMP::is_outward_oriented(m);
+    st.volume_mm3 = PMP::volume(m);
+  }
+  st.area_mm2 = PMP::area(m);
+  auto port = m.property_map<FI, bool>("f:port");
+  if (port.second)
+    for (FI f : m.faces())
+      if (port.first[f]) st.port_area_mm2 += PMP::face_area(f, m);
+  return st;
+}
+
+TriangleMesh ToTriangles(const Mesh& m) {
+  TriangleMesh out;
+  std::map<VI, int> index;
+  for (VI v : m.vertices()) {
+    index[v] = static_cast<int>(out.vertices.size());
+    out.vertices.push_back(V(m.point(v)));
+  }
+  auto fit = m.property_map<FI, int>("f:fitting").first;
+  auto port = m.property_map<FI, bool>("f:port").first;
+  for (FI f : m.faces()) {
+    std::array<int, 3> tri;
+    int i = 0;
+    for (VI v : CGAL::vertices_around_face(m.halfedge(f), m)) tri[i++] = index[v];
+    out.faces.push_back(tri);
+    out.face_fitting.push_back(fit[f]);
+    out.face_port.push_back(port[f]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Impl>()) {
+  if (!(options.tolerance_mm > 0) || !std::isfinite(options.tolerance_mm))
+    throw std::invalid_argument("tessellation tolerance must be a positive number of mm");
+  impl_->route = &route;
+  impl_->options = options;
+  double r_max = 0;
+  for (const auto& j : route.joints()) r_max = std::max(r_max, j.bore_radius);
+  for (const auto& f : route.network().fittings) r_max = std::max(r_max, f.branch.bore_radius_mm());
+  // Ring polygon sagitta within half the tolerance (the other half goes along arcs).
+  double half = 0.5 * options.tolerance_mm;
+  double dth = 2 * std::acos(std::max(-1.0, 1 - half / r_max));
+  impl_->n = std::max(8, static_cast<int>(std::ceil(2 * M_PI / std::min(dth, M_PI / 4))));
+  const int count = static_cast<int>(route.fittings().size());
+  impl_->route_mesh = impl_->BuildRouteMesh();
+  (void)count;
+}
+
+Bore::~Bore() = default;
+Bore::Bore(Bore&&) noexcept = default;
+Bore& Bore::operator=(Bore&&) noexcept = default;
+
+double Bore::tolerance_mm() const { return impl_->options.tolerance_mm; }
+int Bore::ring_vertices() const { return impl_->n; }
+
+MeshStats Bore::FittingStats(int fitting) const { return StatsOf(impl_->BuildFittingMesh(fitting)); }
+TriangleMesh Bore::FittingMesh(int fitting) const {
+  return ToTriangles(impl_->BuildFittingMesh(fitting));
+}
+MeshStats Bore::RouteStats() const { return StatsOf(impl_->route_mesh); }
+TriangleMesh Bore::RouteMesh() const { return ToTriangles(impl_->route_mesh); }
+
+void Bore::BuildTree() const { impl_->BuildQueries(); }
+
+std::optional<RayHit> Bore::Ray(const Vec3& origin, const Vec3& dir) const {
+  impl_->BuildQueries();
+  K::Ray_3 ray(P(origin), K::Vector_3(dir.x(), dir.y(), dir.z()));
+  auto hit = impl_->tree->first_intersection(ray);
+  if (!hit) return std::nullopt;
+  RayHit out;
+  if (const Point* p = boost::get<Point>(&hit->first)) {
+    out.point = V(*p);
+  } else if (const K::Segment_3* sgm = boost::get<K::Segment_3>(&hit->first)) {
+    out.point = V(sgm->source());  // ray lying in a face: its nearest point
+  }
+  out.distance_mm = (out.point - origin).norm();
+  out.fitting = impl_->wall_fitting[hit->second - impl_->wall.begin()];
+  return out;
+}
+
+double Bore::Distance(const Vec3& p) const {
+  impl_->BuildQueries();
+  return std::sqrt(CGAL::to_double(impl_->tree->squared_distance(P(p))));
+}
+
+bool Bore::Inside(const Vec3& p) const {
+  impl_->BuildQueries();
+  return (*impl_->inside)(P(p)) == CGAL::ON_BOUNDED_SIDE;
+}
+
+bool Bore::SupportedMeshPath(const std::string& path, std::string* allowed) {
+  if (allowed) *allowed = ".ply, .stl, .off, .obj";
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".obj";
+}
+
+void Bore::Write(const std::string& path) const {
+  std::string allowed;
+  if (!SupportedMeshPath(path, &allowed))
+    throw std::invalid_argument(path + ": unsupported mesh format (allowed: " + allowed + ")");
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  fs::path tmp = target.parent_path() /
+                 ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                  target.extension().string());
+  // A plain copy without the bool property (not every writer handles it).
+  Mesh out;
+  CGAL::copy_face_graph(impl_->route_mesh, out);
+  bool ok = CGAL::IO::write_polygon_mesh(tmp.string(), out, CGAL::parameters::stream_precision(17));
+  std::error_code ec;
+  if (ok) fs::rename(tmp, target, ec);
+  if (!ok || ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error(path + ": cannot write the mesh");
+  }
+}
+
+MeshStats Bore::ReadStats(const std::string& path) {
+  Mesh m;
+  if (!CGAL::IO::read_polygon_mesh(path, m))
+    throw std::runtime_error(path + ": cannot read a mesh");
+  return StatsOf(m);
+}
+
+}  // namespace pipeclimb::geometry

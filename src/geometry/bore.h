@@ -1,0 +1,94 @@
+// The bore: the pipe's inner wall as triangle meshes (one per fitting and one for the whole
+// route), with an AABB tree for ray, distance and inside queries (MODEL.md §1, §6).
+//
+// CGAL lives only in bore.cpp; this header exposes plain Eigen types. Units: millimetres.
+// Meshes are inscribed in the true surface: every vertex lies on it and every point of the mesh
+// is within `tolerance_mm` of it.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "network/route.h"
+
+namespace pipeclimb::geometry {
+
+using Vec3 = Eigen::Vector3d;
+
+struct MeshOptions {
+  /// Largest distance between the mesh and the true bore surface (chord sagitta), mm.
+  double tolerance_mm = 0.2;
+};
+
+struct MeshStats {
+  size_t vertices = 0;
+  size_t faces = 0;
+  bool closed = false;     ///< no border edges
+  bool manifold = false;   ///< no non-manifold vertices
+  bool outward = false;    ///< faces oriented with normals out of the bore volume
+  double volume_mm3 = 0;   ///< enclosed volume (meaningful when closed)
+  double area_mm2 = 0;
+  double port_area_mm2 = 0;  ///< area of the planar end faces (ports) of the mesh
+};
+
+struct RayHit {
+  double distance_mm = 0;
+  Vec3 point = Vec3::Zero();
+  int fitting = -1;
+};
+
+/// A mesh as plain arrays (for rendering and tests).
+struct TriangleMesh {
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> faces;
+  std::vector<int> face_fitting;  ///< route index of the fitting each face belongs to
+  std::vector<bool> face_port;    ///< true for planar end faces (pipe ends, branch openings)
+};
+
+class Bore {
+ public:
+  /// Meshes every fitting of the route. Throws std::runtime_error on an internal meshing failure.
+  explicit Bore(const network::Route& route, MeshOptions options = {});
+  ~Bore();
+  Bore(Bore&&) noexcept;
+  Bore& operator=(Bore&&) noexcept;
+
+  double tolerance_mm() const;
+  /// Vertices per cross-section ring (the same everywhere so that joints match).
+  int ring_vertices() const;
+
+  /// The closed mesh of one fitting: its wall plus planar discs over its ends (ports).
+  MeshStats FittingStats(int fitting) const;
+  TriangleMesh FittingMesh(int fitting) const;
+  /// The whole route as one closed mesh: walls joined at every joint, ports only at open ends.
+  MeshStats RouteStats() const;
+  TriangleMesh RouteMesh() const;
+
+  /// First wall hit of the ray origin + t dir (t > 0), ignoring ports. Builds the AABB tree on
+  /// first use.
+  std::optional<RayHit> Ray(const Vec3& origin, const Vec3& dir) const;
+  /// Distance from p to the nearest wall face.
+  double Distance(const Vec3& p) const;
+  /// Is p inside the route's closed bore mesh?
+  bool Inside(const Vec3& p) const;
+  /// Builds the query structures now (otherwise built on first query).
+  void BuildTree() const;
+
+  /// Writes the route mesh; the format follows the extension (.ply, .stl, .off, .obj).
+  /// Writes to a temporary file and renames it, so a failed write leaves nothing behind.
+  void Write(const std::string& path) const;
+
+  /// Is the extension a mesh format Write() supports? Fills `allowed` with the list.
+  static bool SupportedMeshPath(const std::string& path, std::string* allowed);
+  /// Reads a mesh file back (for tests and `export` checks).
+  static MeshStats ReadStats(const std::string& path);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pipeclimb::geometry

@@ -1,0 +1,42 @@
+// Typed errors for caller input. Library layers throw these; src/cli prints them and exits 2.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pipeclimb {
+
+/// A 1-based line and column in a text file; line 0 means "no position" (e.g. a missing file).
+struct SourceLoc {
+  int line = 0;
+  int column = 0;
+};
+
+/// Invalid user input: names the file, the position, the field (`route[3].angle_deg`), the value
+/// and what is allowed. what() is "file:line:col: field: message".
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string file, SourceLoc loc, std::string field, std::string message);
+
+  const std::string& file() const { return file_; }
+  SourceLoc loc() const { return loc_; }
+  const std::string& field() const { return field_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  SourceLoc loc_;
+  std::string field_;
+  std::string message_;
+};
+
+/// A warning about the input that does not stop the run (same location fields as InputError).
+struct Warning {
+  std::string file;
+  SourceLoc loc;
+  std::string field;
+  std::string message;
+  std::string ToString() const;
+};
+
+}  // namespace pipeclimb

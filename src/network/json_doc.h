@@ -1,0 +1,37 @@
+// A JSON document that remembers where every value is in its file.
+//
+// nlohmann::json parses; a SAX handler fed through a counting input iterator records the byte
+// offset of every value, so validation errors can name line and column. Duplicate object keys
+// are rejected (nlohmann would silently keep the last one).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <unordered_map>
+
+#include "network/errors.h"
+
+namespace pipeclimb::network {
+
+class JsonDoc {
+ public:
+  /// Parses `text` (named `file` in messages). Throws InputError on a syntax error or a duplicate key.
+  static JsonDoc Parse(const std::string& text, const std::string& file);
+  /// Reads and parses a file. Throws InputError if it cannot be read.
+  static JsonDoc Load(const std::string& path);
+
+  const nlohmann::json& root() const { return root_; }
+  const std::string& file() const { return file_; }
+  /// Position of the value at a JSON pointer ("/route/3/angle_deg"), or of its nearest ancestor.
+  SourceLoc LocOf(const std::string& pointer) const;
+
+ private:
+  nlohmann::json root_;
+  std::string file_;
+  std::unordered_map<std::string, SourceLoc> locs_;
+};
+
+/// 1-based line and column of a byte offset in `text` (columns count bytes).
+SourceLoc LocOfOffset(const std::string& text, size_t offset);
+
+}  // namespace pipeclimb::network

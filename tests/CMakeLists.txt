@@ -1,0 +1,13 @@
+find_package(Catch2 2 REQUIRED)
+add_executable(pipeclimb_tests
+  main.cpp
+  standards/standards_test.cpp
+  network/network_test.cpp
+  network/route_test.cpp
+  geometry/bore_test.cpp)
+target_link_libraries(pipeclimb_tests PRIVATE pc_geometry pc_network pc_standards Catch2::Catch2)
+target_compile_definitions(pipeclimb_tests PRIVATE
+  PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+include(Catch)
+catch_discover_tests(pipeclimb_tests)
+add_subdirectory(cli)
