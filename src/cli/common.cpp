@@ -1,6 +1,8 @@
 #include "cli/common.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -16,6 +18,9 @@ int Guarded(const std::function<int()>& body) {
   } catch (const InputError& e) {
     std::cerr << "pipeclimb: error: " << e.what() << "\n";
     return kInvalidInput;
+  } catch (const OutputError& e) {
+    std::cerr << "pipeclimb: error: " << e.what() << "\n";
+    return kInternal;
   } catch (const std::exception& e) {
     std::cerr << "pipeclimb: internal error: " << e.what() << "\n";
     return kInternal;
@@ -24,6 +29,20 @@ int Guarded(const std::function<int()>& body) {
 
 network::Route LoadRoute(const std::string& path) {
   return network::Route(network::LoadNetwork(path));
+}
+
+void CheckWritable(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw OutputError("cannot write " + path + " (" + option + "): the folder " + dir.string() + " does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw OutputError("cannot write " + path + " (" + option + "): the folder " + dir.string() +
+                      " is not writable (" + std::strerror(errno) + ")");
+  if (fs::is_directory(path, ec))
+    throw OutputError("cannot write " + path + " (" + option + "): it is a directory");
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& content) {
@@ -38,14 +57,14 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     if (!out) {
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw std::runtime_error(path + ": cannot write the file");
+      throw OutputError("cannot write " + path + " (" + std::strerror(errno) + ")");
     }
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot write the file (" + ec.message() + ")");
+    throw OutputError("cannot write " + path + " (" + ec.message() + ")");
   }
 }
 

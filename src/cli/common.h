@@ -15,8 +15,17 @@ namespace pipeclimb::cli {
 /// Exit codes for every command (SPEC.md §3).
 enum ExitCode : int { kOk = 0, kCheckFailed = 1, kInvalidInput = 2, kInternal = 3 };
 
-/// Runs `body`, mapping InputError to exit 2 and any other exception to exit 3, with the
-/// message on stderr.
+/// An output that could not be written (exit 3).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws OutputError unless `path`'s folder exists and is writable (checked before any work).
+void CheckWritable(const std::string& path, const std::string& option);
+
+/// Runs `body`, mapping InputError to exit 2, OutputError to 3 and any other exception to exit
+/// 3 as an internal error, with the message on stderr.
 int Guarded(const std::function<int()>& body);
 
 /// Loads, validates and builds the route of a network file (throws InputError).

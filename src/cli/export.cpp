@@ -43,10 +43,16 @@ int RunExport(const ExportOptions& opt) {
     throw InputError(opt.network, {}, "--mesh/--centerline", "nothing to export: give --mesh F and/or --centerline F.csv");
   if (!opt.mesh.empty() && !geometry::Bore::SupportedMeshPath(opt.mesh, &allowed))
     throw InputError(opt.mesh, {}, "--mesh", "unsupported mesh format (allowed: " + allowed + ")");
+  if (!opt.mesh.empty()) CheckWritable(opt.mesh, "--mesh");
+  if (!opt.centerline.empty()) CheckWritable(opt.centerline, "--centerline");
   network::Route route = LoadRoute(opt.network);
   if (!opt.mesh.empty()) {
     geometry::Bore bore(route, {opt.tolerance_mm});
-    bore.Write(opt.mesh);
+    try {
+      bore.Write(opt.mesh);
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
     geometry::MeshStats st = bore.RouteStats();
     std::cerr << "pipeclimb: wrote " << opt.mesh << ": " << st.vertices << " vertices, "
               << st.faces << " faces, " << (st.closed ? "closed" : "NOT closed") << ", "
@@ -70,7 +76,7 @@ void SetupExport(CLI::App& app, Runner* run) {
   sub->add_option("--mesh", opt->mesh, "Mesh file; the format follows the extension (.ply .stl .off .obj)");
   sub->add_option("--centerline", opt->centerline, "CSV of the centreline: s, point, frame, curvature, bore radius, fitting");
   sub->add_option("--tolerance-mm", opt->tolerance_mm, "Tessellation tolerance (largest distance from the true bore), mm")
-      ->check(CLI::PositiveNumber)->check(CLI::Range(0.001, 50.0));
+      ->check(CLI::Range(0.001, 50.0));
   sub->add_option("--step-mm", opt->step_mm, "Centreline sample spacing, mm")
       ->check(CLI::Range(0.01, 1.0e5));
   sub->callback([opt, run] { *run = [opt] { return RunExport(*opt); }; });

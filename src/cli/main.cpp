@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
       "pipeclimb: route geometry, track paths, clearance checks and reports for in-pipe "
       "climbing robots of the Modular Pipe Climber III kind."};
   app.set_version_flag("--version", std::string("pipeclimb ") + PIPECLIMB_VERSION);
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   Runner run;
   SetupInfo(app, &run);
   SetupExport(app, &run);
@@ -26,7 +26,17 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);  // prints the message
+    std::cerr << "pipeclimb: error: " << e.what() << "\nRun with --help for more information.\n";
+    return kInvalidInput;
+  }
+  if (!run) {
+    std::cerr << "pipeclimb: error: a subcommand is required (";
+    bool first = true;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      std::cerr << (first ? "" : ", ") << sub->get_name();
+      first = false;
+    }
+    std::cerr << ")\nRun with --help for more information.\n";
     return kInvalidInput;
   }
   return Guarded(run);

@@ -7,9 +7,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
-#include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
@@ -277,6 +277,10 @@ struct Bore::Impl {
     if (!PMP::corefine_and_compute_union(run, branch, tee))
       throw std::runtime_error("bore mesh: the union of the tee's run and branch failed at route[" +
                                std::to_string(i) + "]");
+    // Equal run and branch bores are tangent at the sides: rounding the exact intersection
+    // there can leave zero-length edges; collapse them.
+    PMP::remove_degenerate_faces(tee);
+    tee.collect_garbage();
 
     std::vector<PortPlane> planes = {
         {in.p, -in.f.t, r_run, false},
@@ -357,9 +361,20 @@ MeshStats StatsOf(const Mesh& m) {
   st.vertices = m.number_of_vertices();
   st.faces = m.number_of_faces();
   st.closed = CGAL::is_closed(m);
+  // A vertex is manifold when one umbrella (the halfedges around it from its halfedge) reaches
+  // every halfedge that points at it. (PMP::is_non_manifold_vertex is linear per call.)
+  std::vector<int> into(m.number_of_vertices(), 0);
+  for (auto h : m.halfedges()) ++into[m.target(h).idx()];
   st.manifold = true;
-  for (VI v : m.vertices())
-    if (PMP::is_non_manifold_vertex(v, m)) st.manifold = false;
+  for (VI v : m.vertices()) {
+    if (m.halfedge(v) == Mesh::null_halfedge()) continue;
+    int umbrella = 0;
+    for (auto h : CGAL::halfedges_around_target(m.halfedge(v), m)) {
+      (void)h;
+      ++umbrella;
+    }
+    if (umbrella != into[v.idx()]) st.manifold = false;
+  }
   if (st.closed && st.faces > 0) {
     st.outward = PMP::is_outward_oriented(m);
     st.volume_mm3 = PMP::volume(m);
@@ -472,7 +487,12 @@ void Bore::Write(const std::string& path) const {
   // A plain copy without the bool property (not every writer handles it).
   Mesh out;
   CGAL::copy_face_graph(impl_->route_mesh, out);
-  bool ok = CGAL::IO::write_polygon_mesh(tmp.string(), out, CGAL::parameters::stream_precision(17));
+  // Binary STL stores float32, which merges the corefined tee's close vertices: STL is written
+  // as ASCII with full precision; PLY stays binary (doubles).
+  const bool stl = target.extension() == ".stl" || target.extension() == ".STL";
+  bool ok = CGAL::IO::write_polygon_mesh(
+      tmp.string(), out,
+      CGAL::parameters::stream_precision(17).use_binary_mode(!stl));
   std::error_code ec;
   if (ok) fs::rename(tmp, target, ec);
   if (!ok || ec) {

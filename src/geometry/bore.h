@@ -2,8 +2,8 @@
 // route), with an AABB tree for ray, distance and inside queries (MODEL.md §1, §6).
 //
 // CGAL lives only in bore.cpp; this header exposes plain Eigen types. Units: millimetres.
-// Meshes are inscribed in the true surface: every vertex lies on it and every point of the mesh
-// is within `tolerance_mm` of it.
+// Every vertex lies on the true surface and every point of the mesh is within `tolerance_mm` of
+// it (inside it along cross-section chords and at an arc's extrados, outside it at an intrados).
 #pragma once
 
 #include <Eigen/Core>

@@ -1,5 +1,8 @@
 #include "network/json_doc.h"
 
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -53,6 +56,7 @@ class LocatingHandler : public nlohmann::json_sax<json> {
   bool binary(binary_t&) override { return Value(json()); }
 
   bool start_object(std::size_t) override {
+    CheckDepth();
     json* j = Place(json::object());
     stack_.push_back({j, "", {}, 0});
     return true;
@@ -61,7 +65,7 @@ class LocatingHandler : public nlohmann::json_sax<json> {
     size_t start = TokenStart();
     Frame& f = stack_.back();
     if (!f.keys.insert(k).second) {
-      throw InputError(file_, LocOfOffset(text_, start), Pointer() + "/" + k,
+      throw InputError(file_, Loc(start), FieldName(Pointer() + "/" + k),
                        "duplicate key \"" + k + "\" (each key may appear once in an object)");
     }
     f.key = k;
@@ -73,6 +77,7 @@ class LocatingHandler : public nlohmann::json_sax<json> {
     return true;
   }
   bool start_array(std::size_t) override {
+    CheckDepth();
     json* j = Place(json::array());
     stack_.push_back({j, "", {}, 0});
     return true;
@@ -89,7 +94,21 @@ class LocatingHandler : public nlohmann::json_sax<json> {
     size_t colon = what.find(": ", what.find("parse error"));
     std::string detail = colon == what.npos ? what : what.substr(colon + 2);
     size_t off = position > 0 ? position - 1 : 0;
-    throw InputError(file_, LocOfOffset(text_, off), "", "JSON syntax error: " + detail);
+    if (ex.id == 406) {
+      // A number too large for a double: valid JSON, so name the field and the number.
+      size_t end = std::min(off + 1, text_.size()), start = end;
+      while (start > last_end_ && std::string_view("0123456789+-.eE").find(text_[start - 1]) !=
+                                      std::string_view::npos)
+        --start;
+      std::string field = Pointer();
+      if (!stack_.empty())
+        field += "/" + (stack_.back().node->is_array() ? std::to_string(stack_.back().next_index)
+                                                       : stack_.back().key);
+      throw InputError(file_, Loc(start), FieldName(field),
+                       text_.substr(start, end - start) +
+                           " is out of range (allowed: a finite number, at most about 1.8e308)");
+    }
+    throw InputError(file_, Loc(off), "", "JSON syntax error: " + detail);
   }
 
  private:
@@ -99,6 +118,29 @@ class LocatingHandler : public nlohmann::json_sax<json> {
     std::set<std::string> keys;
     size_t next_index;
   };
+
+  void CheckDepth() {
+    if (static_cast<int>(stack_.size()) >= kMaxJsonDepth)
+      throw InputError(file_, Loc(TokenStart()), FieldName(Pointer()),
+                       "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  }
+
+  // Line and column of an offset; offsets asked for only grow, so the scan is linear overall.
+  SourceLoc Loc(size_t offset) {
+    if (offset < cursor_) {
+      cursor_ = 0;
+      cursor_loc_ = {1, 1};
+    }
+    for (; cursor_ < offset && cursor_ < text_.size(); ++cursor_) {
+      if (text_[cursor_] == '\n') {
+        ++cursor_loc_.line;
+        cursor_loc_.column = 1;
+      } else {
+        ++cursor_loc_.column;
+      }
+    }
+    return cursor_loc_;
+  }
 
   // First byte of the token just read: skips white space and separators after the last token.
   size_t TokenStart() {
@@ -145,7 +187,7 @@ class LocatingHandler : public nlohmann::json_sax<json> {
       const Frame& f = stack_.back();
       ptr += "/" + (f.node->is_array() ? std::to_string(f.next_index - 1) : f.key);
     }
-    (*locs_)[ptr] = LocOfOffset(text_, start);
+    (*locs_)[ptr] = Loc(start);
     return where;
   }
 
@@ -160,6 +202,8 @@ class LocatingHandler : public nlohmann::json_sax<json> {
   std::unordered_map<std::string, SourceLoc>* locs_;
   std::vector<Frame> stack_;
   size_t last_end_ = 0;
+  size_t cursor_ = 0;
+  SourceLoc cursor_loc_{1, 1};
 };
 
 }  // namespace
@@ -189,9 +233,32 @@ JsonDoc JsonDoc::Parse(const std::string& text, const std::string& file) {
   return doc;
 }
 
+std::string FieldName(const std::string& ptr) {
+  std::string out;
+  size_t i = 0;
+  while (i < ptr.size()) {
+    size_t next = ptr.find('/', i + 1);
+    std::string tok = ptr.substr(i + 1, next == ptr.npos ? ptr.npos : next - i - 1);
+    bool index = !tok.empty() && tok.find_first_not_of("0123456789") == tok.npos;
+    if (index && !out.empty()) {
+      out += "[" + tok + "]";
+    } else {
+      if (!out.empty()) out += ".";
+      out += tok;
+    }
+    i = next == ptr.npos ? ptr.size() : next;
+  }
+  return out;
+}
+
 JsonDoc JsonDoc::Load(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, {}, "", "is a directory, not a network file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, {}, "", "cannot open the file for reading");
+  if (!in)
+    throw InputError(path, {}, "", std::string("cannot open the file for reading (") +
+                                       std::strerror(errno) + ")");
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path, {}, "", "cannot read the file");

@@ -34,4 +34,10 @@ class JsonDoc {
 /// 1-based line and column of a byte offset in `text` (columns count bytes).
 SourceLoc LocOfOffset(const std::string& text, size_t offset);
 
+/// A JSON pointer as a field name for messages: "/route/3/angle_deg" -> "route[3].angle_deg".
+std::string FieldName(const std::string& pointer);
+
+/// Deepest nesting of arrays and objects accepted (network files need 4).
+inline constexpr int kMaxJsonDepth = 64;
+
 }  // namespace pipeclimb::network

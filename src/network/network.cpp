@@ -16,24 +16,7 @@ std::string Fmt(double v) {
   return os.str();
 }
 
-// "/route/3/angle_deg" -> "route[3].angle_deg"
-std::string Display(const std::string& ptr) {
-  std::string out;
-  size_t i = 0;
-  while (i < ptr.size()) {
-    size_t next = ptr.find('/', i + 1);
-    std::string tok = ptr.substr(i + 1, next == ptr.npos ? ptr.npos : next - i - 1);
-    bool index = !tok.empty() && tok.find_first_not_of("0123456789") == tok.npos;
-    if (index && !out.empty()) {
-      out += "[" + tok + "]";
-    } else {
-      if (!out.empty()) out += ".";
-      out += tok;
-    }
-    i = next == ptr.npos ? ptr.size() : next;
-  }
-  return out;
-}
+std::string Display(const std::string& ptr) { return FieldName(ptr); }
 
 std::string Shown(const json& v) {
   std::string s = v.dump();
@@ -134,7 +117,7 @@ class Reader {
       Fail(ptr, Shown(v) + " is not a direction (allowed: [x, y, z] or \"+x\", \"-x\", \"+y\", "
                            "\"-y\", \"+z\", \"-z\")");
     }
-    return Vec3Of(ptr, /*allow_zero=*/false).normalized();
+    return Vec3Of(ptr, /*allow_zero=*/false);  // as written: messages show the user's numbers
   }
 
   Vec3 Vec3Of(const std::string& ptr, bool allow_zero) const {
@@ -151,7 +134,10 @@ class Reader {
         Fail(ptr + "/" + std::to_string(k),
              Fmt(out[k]) + " is outside the allowed range [-1e8, 1e8]");
     }
-    if (!allow_zero && out.norm() < 1e-12) Fail(ptr, Shown(v) + " is a zero vector");
+    if (!allow_zero && out.norm() < 1e-12)
+      Fail(ptr, "[" + Fmt(out.x()) + ", " + Fmt(out.y()) + ", " + Fmt(out.z()) +
+                    "] is a zero vector (allowed: a direction [x, y, z] of non-zero length, or "
+                    "\"+x\", \"-x\", \"+y\", \"-y\", \"+z\", \"-z\")");
     return out;
   }
 
@@ -276,11 +262,11 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
   f.loc = r.Loc(ptr);
   f.pipe = r.Has(ptr, "pipe") ? ReadPipe(r, ptr + "/pipe") : current;
   f.pipe_out = f.pipe;
-  const std::string what = "a " + type;
+  const std::string what = std::string(type == "elbow" ? "an " : "a ") + type;
   const double bore_r = f.pipe.bore_radius_mm();
 
   auto read_toward = [&](const char* key) {
-    r.Require(ptr, key, what + " (which way it turns)");
+    r.Require(ptr, key, what + ", the direction it turns to");
     f.toward = r.Direction(ptr + "/" + key);
     f.toward_loc = r.Loc(ptr + "/" + key);
   };
@@ -368,9 +354,9 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
   } else if (type == "reducer") {
     f.type = FittingType::kReducer;
     r.AllowOnly(ptr, {"type", "kind", "to", "length_mm", "flat", "pipe"}, what);
-    r.Require(ptr, "kind", what + " (\"concentric\" or \"eccentric\")");
+    r.Require(ptr, "kind", what + ": \"concentric\" or \"eccentric\"");
     f.eccentric = r.Enum(ptr + "/kind", {"concentric", "eccentric"}) == "eccentric";
-    r.Require(ptr, "to", what + " (the pipe after it)");
+    r.Require(ptr, "to", what + ": the pipe after it");
     f.pipe_out = ReadPipe(r, ptr + "/to");
     if (std::abs(f.pipe_out.id_mm - f.pipe.id_mm) < 1e-9)
       r.Fail(ptr + "/to", "the pipe after the reducer has the same bore (" + Fmt(f.pipe.id_mm) +
@@ -378,6 +364,9 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     if (r.Has(ptr, "length_mm")) {
       f.length_mm = r.Length(ptr + "/length_mm");
       AddGivenDim(f, "H", f.length_mm);
+    } else if (!f.pipe.nps.empty() && f.pipe.nps == f.pipe_out.nps) {
+      r.Fail(ptr, "B16.9 has no reducer between two walls of NPS " + f.pipe.nps +
+                      " (its H is for a change of size); give \"length_mm\"");
     } else {
       // B16.9 lists H by the large end.
       const Pipe& large = f.pipe.id_mm >= f.pipe_out.id_mm ? f.pipe : f.pipe_out;
@@ -386,7 +375,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
       AddTableDim(f, "H", h, h.mm);
     }
     if (f.eccentric) {
-      r.Require(ptr, "flat", "an eccentric reducer (the side kept in line, e.g. \"-z\")");
+      r.Require(ptr, "flat", "an eccentric reducer: the side kept in line, e.g. \"-z\"");
       f.flat = r.Direction(ptr + "/flat");
       f.flat_loc = r.Loc(ptr + "/flat");
     } else if (r.Has(ptr, "flat")) {
@@ -397,7 +386,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     r.AllowOnly(ptr, {"type", "branch_toward", "branch", "follow", "center_to_end_mm",
                       "outlet_mm", "pipe"},
                 what);
-    r.Require(ptr, "branch_toward", what + " (direction of the branch)");
+    r.Require(ptr, "branch_toward", what + ": the direction of the branch");
     f.branch_toward = r.Direction(ptr + "/branch_toward");
     f.branch_loc = r.Loc(ptr + "/branch_toward");
     f.branch = r.Has(ptr, "branch") ? ReadPipe(r, ptr + "/branch") : f.pipe;
@@ -526,11 +515,11 @@ Network ReadNetwork(const JsonDoc& doc) {
   r.Require("/start", "point_mm", "start");
   r.Require("/start", "direction", "start");
   net.start_point = r.Vec3Of("/start/point_mm", /*allow_zero=*/true);
-  net.start_direction = r.Direction("/start/direction");
+  net.start_direction = r.Direction("/start/direction").normalized();
   net.start_loc = r.Loc("/start");
   if (r.Has("/start", "up")) {
     Vec3 up = r.Direction("/start/up");
-    if (up.cross(net.start_direction).norm() < 1e-6)
+    if (up.normalized().cross(net.start_direction).norm() < 1e-6)
       r.Fail("/start/up", "is parallel to start.direction; give a direction across the pipe");
     net.start_up = up;
   }

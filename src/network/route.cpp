@@ -15,6 +15,13 @@ std::string Fmt(double v, int prec = 6) {
   os << v;
   return os.str();
 }
+std::string FmtFixed(double v) {
+  std::ostringstream os;
+  os << std::fixed;
+  os.precision(1);
+  os << (std::abs(v) < 0.05 ? 0.0 : v);
+  return os.str();
+}
 std::string FmtVec(const Vec3& v) {
   auto r = [](double x) { return Fmt(std::abs(x) < 5e-7 ? 0.0 : x, 6); };
   return "[" + r(v.x()) + ", " + r(v.y()) + ", " + r(v.z()) + "]";
@@ -42,7 +49,7 @@ Frame InitialFrame(const Vec3& t) {
 Vec3 Perpendicular(const Network& net, const Fitting& f, const Vec3& v, const Vec3& t,
                    SourceLoc loc, const std::string& field) {
   Vec3 perp = v - v.dot(t) * t;
-  if (perp.norm() < 1e-6)
+  if (perp.norm() < 1e-6 * v.norm())
     throw InputError(net.file, loc, "route[" + std::to_string(f.index) + "]." + field,
                      FmtVec(v) + " is parallel to the route direction " + FmtVec(t) +
                          " there; give a direction with a component across the pipe");
@@ -334,8 +341,9 @@ void Route::CheckSelfIntersection() const {
                 "the route runs into itself: this " + std::string(ToString(fa.type)) +
                     " overlaps route[" + std::to_string(fb.index) + "] (" +
                     std::string(ToString(fb.type)) + ") near " + FmtVec(0.5 * (a.p + b.p)) +
-                    " mm (centrelines " + Fmt((a.p - b.p).norm(), 5) + " mm apart, pipe radii " +
-                    Fmt(a.r_outer, 5) + " + " + Fmt(b.r_outer, 5) + " mm)");
+                    " mm (pipe axes " + FmtFixed((a.p - b.p).norm()) +
+                    " mm apart there, outside radii " + FmtFixed(a.r_outer) + " + " +
+                    FmtFixed(b.r_outer) + " mm)");
           }
         }
     grid[k].push_back(i);

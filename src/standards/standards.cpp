@@ -79,8 +79,9 @@ const Tables& GetTables() {
       PipeSize p;
       p.nps = r.at(0);
       p.schedule = r.at(2);
-      p.od_mm = !r.at(6).empty() ? ToDouble(r.at(6)) : ToDouble(r.at(1));
-      p.wall_mm = !r.at(7).empty() ? ToDouble(r.at(7)) : ToDouble(r.at(3));
+      // Inch values x 25.4 (exact by definition) where the HI table has them, else metric.
+      p.od_mm = !r.at(4).empty() ? ToDouble(r.at(4)) * 25.4 : ToDouble(r.at(1));
+      p.wall_mm = !r.at(5).empty() ? ToDouble(r.at(5)) * 25.4 : ToDouble(r.at(3));
       p.id_mm = p.od_mm - 2.0 * p.wall_mm;
       p.standard = r.at(8);
       p.status = ParseStatus(r.at(9));

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs pipeclimb's Debian 12 packages (only those missing), configures and builds.
+# Usage: scripts/setup.sh [BUILD_DIR]   (default: build)
+set -euo pipefail
+here=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-"$here/build"}
+
+packages=(
+  cmake ninja-build g++ pkg-config python3
+  libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
+  libopencv-dev libosmesa6-dev
+  libcli11-dev catch2 nlohmann-json3-dev libkainjow-mustache-dev fonts-dejavu-core
+  libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# CGAL translation units need ~1 GB each: two jobs on this 2-core machine.
+cmake --build "$build" -j2

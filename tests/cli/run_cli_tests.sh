@@ -1,0 +1,261 @@
+#!/usr/bin/env bash
+# CLI tests for pipeclimb: the bad-input corpus in tests/bad/ (manifest tests/bad/expected.tsv),
+# option errors, "nothing is written on exit 2", and a few positive checks.
+#
+# Usage: run_cli_tests.sh BINARY SOURCE_DIR
+#
+# Prints one line per case, "ok NAME" or "FAIL NAME: WHY", then "N passed, M failed".
+# Exits 0 only if every case passed. Runs from any working directory: the binary is started
+# with SOURCE_DIR as its working directory, so network paths in messages are "tests/bad/X.json".
+# Temporary files live only under a mktemp -d directory that is removed on exit.
+set -u
+
+if [ $# -ne 2 ]; then
+  echo "usage: $0 BINARY SOURCE_DIR" >&2
+  exit 2
+fi
+
+abspath() { (cd "$(dirname -- "$1")" && printf '%s/%s\n' "$(pwd -P)" "$(basename -- "$1")"); }
+
+BIN=$(abspath "$1") || { echo "cannot resolve binary $1" >&2; exit 2; }
+SRC=$(cd -- "$2" && pwd -P) || { echo "cannot enter source dir $2" >&2; exit 2; }
+[ -x "$BIN" ] || { echo "not an executable: $BIN" >&2; exit 2; }
+MANIFEST="$SRC/tests/bad/expected.tsv"
+[ -f "$MANIFEST" ] || { echo "missing manifest $MANIFEST" >&2; exit 2; }
+
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/pipeclimb-cli-tests.XXXXXX") || exit 2
+trap 'rm -rf -- "$TMP"' EXIT
+trap 'exit 130' INT TERM
+
+PASS=0
+FAIL=0
+ok() { PASS=$((PASS + 1)); printf 'ok %s\n' "$1"; }
+fail() { FAIL=$((FAIL + 1)); printf 'FAIL %s: %s\n' "$1" "$2"; }
+
+# Per-invocation time limit, so a hang is reported as a failure instead of stalling ctest.
+LIMIT=${PIPECLIMB_TEST_TIMEOUT:-120}
+if command -v timeout >/dev/null 2>&1; then HAVE_TIMEOUT=1; else HAVE_TIMEOUT=0; fi
+
+OUT="$TMP/stdout"
+ERR="$TMP/stderr"
+RC=0
+LAST_LIMIT=$LIMIT
+# run [-t SECONDS] ARGS...: runs the binary in SRC; sets RC, leaves stdout/stderr in $OUT/$ERR.
+run() {
+  local limit=$LIMIT
+  if [ "$1" = "-t" ]; then limit=$2; shift 2; fi
+  LAST_LIMIT=$limit
+  if [ "$HAVE_TIMEOUT" = 1 ]; then
+    (cd "$SRC" && exec timeout -k 5 "$limit" "$BIN" "$@") >"$OUT" 2>"$ERR" </dev/null
+  else
+    (cd "$SRC" && exec "$BIN" "$@") >"$OUT" 2>"$ERR" </dev/null
+  fi
+  RC=$?
+}
+
+# Describes an unexpected exit status (crash, time-out, or plain wrong code).
+rc_why() { # expected
+  if [ "$HAVE_TIMEOUT" = 1 ] && { [ "$RC" -eq 124 ] || [ "$RC" -eq 137 ]; }; then
+    printf 'timed out (exit %s, limit %ss), expected exit %s' "$RC" "$LAST_LIMIT" "$1"
+  elif [ "$RC" -gt 128 ]; then
+    printf 'crashed with signal %s (exit %s), expected exit %s' "$((RC - 128))" "$RC" "$1"
+  else
+    printf 'exit %s, expected %s' "$RC" "$1"
+  fi
+}
+
+stderr_flat() { tr '\n' ' ' <"$ERR" | sed 's/ *$//'; }
+stderr_matches() { tr '\n' ' ' <"$ERR" | grep -Eq -- "$1"; }
+short() { printf '%s' "$1" | cut -c1-400; }
+
+# expect_err NAME EXIT REGEX [STDOUT_EMPTY(1|0)]: checks the last run.
+expect_err() {
+  local name=$1 code=$2 re=$3 empty=${4:-1}
+  if [ "$RC" -ne "$code" ]; then
+    fail "$name" "$(rc_why "$code"); stderr: $(short "$(stderr_flat)")"
+  elif ! stderr_matches "$re"; then
+    fail "$name" "stderr does not match /$re/; stderr: $(short "$(stderr_flat)")"
+  elif [ "$empty" = 1 ] && [ -s "$OUT" ]; then
+    fail "$name" "exit $code but stdout is not empty: $(short "$(head -c 400 "$OUT" | tr '\n' ' ')")"
+  else
+    ok "$name"
+  fi
+}
+
+# A fresh empty directory under $TMP.
+fresh_dir() { local d="$TMP/$1"; rm -rf -- "$d"; mkdir -p -- "$d"; printf '%s' "$d"; }
+# "" if DIR is empty, else a list of what is in it.
+dir_junk() { (cd "$1" && ls -A | tr '\n' ' ' | sed 's/ *$//'); }
+
+# Snapshot of the working directory the binary runs in, to catch stray (temporary) files there.
+snapshot() { (cd "$SRC" && ls -A . tests/bad 2>/dev/null); }
+BEFORE=$(snapshot)
+
+# ---------------------------------------------------------------------------------------------
+# 1. The bad-input corpus: pipeclimb info tests/bad/FILE, exit code and located message.
+# ---------------------------------------------------------------------------------------------
+BAD_FILES=()
+while IFS=$'\t' read -r file code re rest || [ -n "${file:-}" ]; do
+  case "$file" in ''|'#'*) continue ;; esac
+  name="bad/${file%.json}"
+  if [ -n "${rest:-}" ] || [ -z "${code:-}" ] || [ -z "${re:-}" ]; then
+    fail "$name" "malformed manifest row (need file<TAB>exit_code<TAB>regex)"
+    continue
+  fi
+  if [ ! -f "$SRC/tests/bad/$file" ]; then
+    fail "$name" "listed in expected.tsv but tests/bad/$file does not exist"
+    continue
+  fi
+  BAD_FILES+=("$file")
+  run info "tests/bad/$file"
+  expect_err "$name" "$code" "$re"
+done <"$MANIFEST"
+
+# Every file in tests/bad/ must be in the manifest.
+for f in "$SRC"/tests/bad/*; do
+  b=$(basename -- "$f")
+  [ "$b" = expected.tsv ] && continue
+  if ! cut -f1 "$MANIFEST" | grep -Fxq -- "$b"; then
+    fail "manifest/$b" "tests/bad/$b is not listed in expected.tsv"
+  fi
+done
+
+# ---------------------------------------------------------------------------------------------
+# 2. Exit 2 writes nothing: export of every bad network with --mesh and --centerline.
+# ---------------------------------------------------------------------------------------------
+problems=""
+for file in "${BAD_FILES[@]}"; do
+  d=$(fresh_dir "export-bad")
+  run export "tests/bad/$file" --mesh "$d/OUT.ply" --centerline "$d/OUT2.csv"
+  junk=$(dir_junk "$d")
+  if [ "$RC" -ne 2 ]; then
+    problems+="$file: $(rc_why 2); "
+  elif [ -n "$junk" ]; then
+    problems+="$file: left [$junk]; "
+  elif [ -s "$OUT" ]; then
+    problems+="$file: wrote to stdout; "
+  fi
+done
+if [ ${#BAD_FILES[@]} -eq 0 ]; then
+  fail export_bad_networks_write_nothing "no bad files to try"
+elif [ -z "$problems" ]; then
+  ok export_bad_networks_write_nothing
+else
+  fail export_bad_networks_write_nothing "$(short "$problems")"
+fi
+
+# ---------------------------------------------------------------------------------------------
+# 3. Option errors (exit 2, nothing written).
+# ---------------------------------------------------------------------------------------------
+NET=networks/mpc3-paper.json
+
+run info "$NET" --bogus-option
+expect_err option_unknown 2 '--bogus-option'
+
+run --bogus-option
+expect_err option_unknown_top_level 2 '--bogus-option'
+
+run frobnicate "$NET"
+expect_err subcommand_unknown 2 'frobnicate|subcommand'
+
+d=$(fresh_dir "xyz")
+run export "$NET" --mesh "$d/OUT.xyz" --centerline "$d/OUT2.csv"
+expect_err export_mesh_extension_xyz 2 'OUT\.xyz.*\.ply'
+junk=$(dir_junk "$d")
+if [ -z "$junk" ]; then ok export_mesh_extension_xyz_writes_nothing
+else fail export_mesh_extension_xyz_writes_nothing "exit $RC but left [$junk]"; fi
+
+d=$(fresh_dir "tol")
+run export "$NET" --mesh "$d/OUT.ply" --centerline "$d/OUT2.csv" --tolerance-mm -1
+# The message must name the option, the bad value and the allowed range [0.001, 50].
+expect_err export_tolerance_negative 2 '--tolerance-mm.*-1.*0\.001.*50'
+junk=$(dir_junk "$d")
+if [ -z "$junk" ]; then ok export_tolerance_negative_writes_nothing
+else fail export_tolerance_negative_writes_nothing "exit $RC but left [$junk]"; fi
+
+run info "$TMP/no-such-network.json"
+expect_err network_file_missing 2 'no-such-network\.json.*(cannot open|[Nn]o such file|does not exist|not found)'
+
+d=$(fresh_dir "missing-export")
+run export "$TMP/no-such-network.json" --mesh "$d/OUT.ply" --centerline "$d/OUT2.csv"
+expect_err export_network_file_missing 2 'no-such-network\.json'
+junk=$(dir_junk "$d")
+if [ -z "$junk" ]; then ok export_network_file_missing_writes_nothing
+else fail export_network_file_missing_writes_nothing "exit $RC but left [$junk]"; fi
+
+mkdir -p "$TMP/a-directory.json"
+run info "$TMP/a-directory.json"
+expect_err network_file_is_directory 2 'a-directory\.json.*([Dd]irectory|not a (regular )?file)'
+
+run export "$NET"
+expect_err export_nothing_to_export 2 '--mesh'
+
+# One bad file among good ones: exit 2 and no output at all.
+run info "$NET" tests/bad/zero_length.json --json
+expect_err info_good_and_bad_file 2 'tests/bad/zero_length\.json:8:36'
+
+# An output that cannot be written is exit 3 (SPEC §3), naming the file.
+run export "$NET" --mesh "$TMP/no-such-dir/OUT.ply"
+expect_err export_unwritable_output 3 'no-such-dir/OUT\.ply' 0
+
+# Robustness: a 100 000-element array (0.6 MB) must be rejected quickly, not in quadratic time.
+python3 -c 'import sys; sys.stdout.write("[" + ",".join(["[1]"] * 100000) + "]\n")' >"$TMP/big-array.json"
+run -t 10 info "$TMP/big-array.json"
+expect_err large_flat_array_rejected_fast 2 'big-array\.json:1:1: .*array'
+
+# ---------------------------------------------------------------------------------------------
+# 4. Positive checks.
+# ---------------------------------------------------------------------------------------------
+run --version
+if [ "$RC" -ne 0 ]; then fail version "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+elif ! grep -Eq '[0-9]+\.[0-9]+(\.[0-9]+)?' "$OUT"; then fail version "no version number on stdout: $(short "$(tr '\n' ' ' <"$OUT")")"
+else ok version; fi
+
+run --help
+if [ "$RC" -ne 0 ]; then fail help "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+elif ! grep -q 'Usage' "$OUT"; then fail help "no usage text on stdout"
+else ok help; fi
+
+run info "$NET" --json
+if [ "$RC" -ne 0 ]; then
+  fail info_json_paper_length "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+else
+  why=$(python3 -c '
+import json, sys
+try:
+    d = json.load(open(sys.argv[1]))
+except Exception as e:
+    print("stdout is not JSON: %s" % e); sys.exit()
+if isinstance(d, list):
+    d = d[0] if d else {}
+v = d.get("centerline_length_mm") if isinstance(d, dict) else None
+if not isinstance(v, (int, float)):
+    print("no numeric centerline_length_mm: %r" % (v,))
+elif abs(v - 3024.49) > 0.05:
+    print("centerline_length_mm = %r, expected 3024.49 +- 0.05" % v)
+' "$OUT" 2>&1)
+  if [ -z "$why" ]; then ok info_json_paper_length; else fail info_json_paper_length "$why"; fi
+fi
+
+d=$(fresh_dir "export-ok")
+run export "$NET" --mesh "$d/X.ply" --centerline "$d/X.csv"
+if [ "$RC" -ne 0 ]; then fail export_paper_ply_csv "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+elif [ ! -s "$d/X.ply" ]; then fail export_paper_ply_csv "X.ply missing or empty"
+elif [ ! -s "$d/X.csv" ]; then fail export_paper_ply_csv "X.csv missing or empty"
+elif [ "$(dir_junk "$d")" != "X.csv X.ply" ]; then fail export_paper_ply_csv "unexpected files: [$(dir_junk "$d")]"
+elif [ "$(head -c 3 "$d/X.ply")" != "ply" ]; then fail export_paper_ply_csv "X.ply does not start with 'ply'"
+else ok export_paper_ply_csv; fi
+
+# ---------------------------------------------------------------------------------------------
+# 5. Nothing stray left in the working directory the binary ran in.
+# ---------------------------------------------------------------------------------------------
+AFTER=$(snapshot)
+if [ "$BEFORE" = "$AFTER" ]; then
+  ok no_stray_files_in_working_directory
+else
+  fail no_stray_files_in_working_directory \
+    "new entries: $(diff <(printf '%s\n' "$BEFORE") <(printf '%s\n' "$AFTER") | grep '^>' | tr '\n' ' ')"
+fi
+
+printf '%d passed, %d failed\n' "$PASS" "$FAIL"
+[ "$FAIL" -eq 0 ]
