@@ -50,7 +50,7 @@ void BM_RouteAndBoreMesh1000(benchmark::State& state) {
   for (auto _ : state) {
     pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
     pipeclimb::geometry::Bore bore(route);
-    faces = bore.RouteStats().faces;
+    faces = bore.face_count();
     benchmark::DoNotOptimize(faces);
   }
   state.counters["faces"] = static_cast<double>(faces);

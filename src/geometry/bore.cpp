@@ -47,33 +47,38 @@ std::vector<Vec3> RingPoints(const Vec3& c, const Frame& f, double r, int n) {
   return pts;
 }
 
-// Collects faces into one Surface_mesh with per-face fitting index and port flag. Joint rings
-// are created once and shared by the fittings on both sides of the joint.
+// Collects faces into a triangle soup with per-face fitting index and port flag. Joint rings
+// are created once and shared by the fittings on both sides of the joint, so the soup is one
+// connected surface. (A Surface_mesh is built from it only when needed: it is several times
+// slower to fill.)
 class Sink {
  public:
-  Sink(const Route& route, int n) : route_(route), n_(n) {
-    fitting_ = mesh.add_property_map<FI, int>("f:fitting", -1).first;
-    port_ = mesh.add_property_map<FI, bool>("f:port", false).first;
-  }
+  Sink(const Route& route, int n) : route_(route), n_(n) {}
 
-  Mesh mesh;
+  TriangleMesh mesh;
 
-  VI Vertex(const Vec3& p) { return mesh.add_vertex(P(p)); }
-  void Face(VI a, VI b, VI c, int fit, bool is_port) {
-    FI f = mesh.add_face(a, b, c);
-    if (f == Mesh::null_face())
-      throw std::runtime_error("bore mesh: could not add a face (non-manifold) in route[" +
-                               std::to_string(fit) + "]");
-    fitting_[f] = fit;
-    port_[f] = is_port;
+  void Reserve(size_t vertices, size_t faces) {
+    mesh.vertices.reserve(vertices);
+    mesh.faces.reserve(faces);
+    mesh.face_fitting.reserve(faces);
+    mesh.face_port.reserve(faces);
   }
-  std::vector<VI> Ring(const std::vector<Vec3>& pts) {
-    std::vector<VI> ring;
+  int Vertex(const Vec3& p) {
+    mesh.vertices.push_back(p);
+    return static_cast<int>(mesh.vertices.size()) - 1;
+  }
+  void Face(int a, int b, int c, int fit, bool is_port) {
+    mesh.faces.push_back({a, b, c});
+    mesh.face_fitting.push_back(fit);
+    mesh.face_port.push_back(is_port);
+  }
+  std::vector<int> Ring(const std::vector<Vec3>& pts) {
+    std::vector<int> ring;
     ring.reserve(pts.size());
     for (const auto& p : pts) ring.push_back(Vertex(p));
     return ring;
   }
-  const std::vector<VI>& JointRing(int j) {
+  const std::vector<int>& JointRing(int j) {
     auto it = rings_.find(j);
     if (it != rings_.end()) return it->second;
     return rings_[j] = Ring(JointRingPoints(j));
@@ -83,7 +88,7 @@ class Sink {
     return RingPoints(jt.p, jt.f, jt.bore_radius, n_);
   }
   // Wall between ring a and the ring b after it along the route; normals point outwards.
-  void Strip(const std::vector<VI>& a, const std::vector<VI>& b, int fit) {
+  void Strip(const std::vector<int>& a, const std::vector<int>& b, int fit) {
     for (int k = 0; k < n_; ++k) {
       int k1 = (k + 1) % n_;
       Face(a[k], a[k1], b[k1], fit, false);
@@ -91,8 +96,8 @@ class Sink {
     }
   }
   // Planar disc over a ring; `at_end` means the outward normal is along the route direction.
-  void Disc(const std::vector<VI>& ring, const Vec3& center, bool at_end, int fit, bool is_port) {
-    VI c = Vertex(center);
+  void Disc(const std::vector<int>& ring, const Vec3& center, bool at_end, int fit, bool is_port) {
+    int c = Vertex(center);
     for (int k = 0; k < n_; ++k) {
       int k1 = (k + 1) % n_;
       if (at_end)
@@ -101,19 +106,19 @@ class Sink {
         Face(c, ring[k1], ring[k], fit, is_port);
     }
   }
-  void Fan(const std::vector<VI>& ring, VI apex, int fit) {
+  void Fan(const std::vector<int>& ring, int apex, int fit) {
     for (int k = 0; k < n_; ++k) Face(apex, ring[k], ring[(k + 1) % n_], fit, false);
   }
-  void CopyFace(const Mesh& src, FI f, std::map<VI, VI>& vmap,
-                const std::map<std::array<double, 3>, VI>& shared, int fit, bool is_port) {
-    std::array<VI, 3> vs;
+  void CopyFace(const Mesh& src, FI f, std::map<VI, int>& vmap,
+                const std::map<std::array<double, 3>, int>& shared, int fit, bool is_port) {
+    std::array<int, 3> vs;
     int i = 0;
     for (VI v : CGAL::vertices_around_face(src.halfedge(f), src)) {
       auto it = vmap.find(v);
       if (it == vmap.end()) {
         const Point& p = src.point(v);
         auto sh = shared.find({p.x(), p.y(), p.z()});
-        VI nv = sh != shared.end() ? sh->second : mesh.add_vertex(p);
+        int nv = sh != shared.end() ? sh->second : Vertex(V(p));
         it = vmap.emplace(v, nv).first;
       }
       vs[i++] = it->second;
@@ -121,14 +126,31 @@ class Sink {
     Face(vs[0], vs[1], vs[2], fit, is_port);
   }
 
-  Mesh::Property_map<FI, int> fitting_;
-  Mesh::Property_map<FI, bool> port_;
-
  private:
   const Route& route_;
   int n_;
-  std::map<int, std::vector<VI>> rings_;
+  std::map<int, std::vector<int>> rings_;
 };
+
+// A Surface_mesh of a soup (with f:fitting and f:port). Throws if a face cannot be added, which
+// only a non-manifold soup causes.
+Mesh ToSurfaceMesh(const TriangleMesh& t) {
+  Mesh m;
+  m.reserve(t.vertices.size(), 3 * t.faces.size() / 2, t.faces.size());
+  auto fit = m.add_property_map<FI, int>("f:fitting", -1).first;
+  auto port = m.add_property_map<FI, bool>("f:port", false).first;
+  for (const auto& v : t.vertices) m.add_vertex(P(v));
+  for (size_t i = 0; i < t.faces.size(); ++i) {
+    const auto& f = t.faces[i];
+    FI face = m.add_face(VI(f[0]), VI(f[1]), VI(f[2]));
+    if (face == Mesh::null_face())
+      throw std::runtime_error("bore mesh: face " + std::to_string(i) + " of route[" +
+                               std::to_string(t.face_fitting[i]) + "] makes the mesh non-manifold");
+    fit[face] = t.face_fitting[i];
+    port[face] = t.face_port[i];
+  }
+  return m;
+}
 
 // A closed straight cylinder between two rings of the same frame (for the tee's corefinement).
 Mesh ClosedTube(const std::vector<Vec3>& a, const Vec3& ca, const std::vector<Vec3>& b,
@@ -161,8 +183,8 @@ struct Bore::Impl {
   const Route* route = nullptr;
   MeshOptions options;
   int n = 0;
-  std::vector<Mesh> fitting_meshes;
-  Mesh route_mesh;
+  TriangleMesh route_mesh;
+  mutable Mesh route_surface;  // built with the query structures
   // Query structures, built on first use.
   using Tri = K::Triangle_3;
   using TriIt = std::vector<Tri>::const_iterator;
@@ -190,7 +212,7 @@ struct Bore::Impl {
     switch (f.type) {
       case FittingType::kPipe:
       case FittingType::kReducer: {
-        std::vector<VI> a = s.JointRing(i);
+        std::vector<int> a = s.JointRing(i);
         s.Strip(a, s.JointRing(i + 1), i);
         break;
       }
@@ -198,9 +220,9 @@ struct Bore::Impl {
       case FittingType::kBend: {
         const network::Segment& seg = segs[g.first_segment];
         const int m = ArcSteps(seg);
-        std::vector<VI> prev = s.JointRing(i);
+        std::vector<int> prev = s.JointRing(i);
         for (int k = 1; k <= m; ++k) {
-          std::vector<VI> ring;
+          std::vector<int> ring;
           if (k == m) {
             ring = s.JointRing(i + 1);
           } else {
@@ -217,10 +239,10 @@ struct Bore::Impl {
         const network::Joint& in = route->joints()[i];
         const double r = in.bore_radius, a = 0.5 * r;
         const double flange = f.length_mm - a;
-        std::vector<VI> prev = s.JointRing(i);
+        std::vector<int> prev = s.JointRing(i);
         const Vec3 head0 = in.p + flange * in.f.t;
         if (flange > 1e-9) {
-          std::vector<VI> ring = s.Ring(RingPoints(head0, in.f, r, n));
+          std::vector<int> ring = s.Ring(RingPoints(head0, in.f, r, n));
           s.Strip(prev, ring, i);
           prev = ring;
         }
@@ -231,7 +253,7 @@ struct Bore::Impl {
         int q = std::max(3, static_cast<int>(std::ceil(0.5 * M_PI / std::min(dpsi, 0.5))));
         for (int j = 1; j < q; ++j) {
           double psi = 0.5 * M_PI * j / q;
-          std::vector<VI> ring =
+          std::vector<int> ring =
               s.Ring(RingPoints(head0 + a * std::sin(psi) * in.f.t, in.f, r * std::cos(psi), n));
           s.Strip(prev, ring, i);
           prev = ring;
@@ -286,17 +308,16 @@ struct Bore::Impl {
         {in.p, -in.f.t, r_run, false},
         {run_end, g.run_dir, r_run, f.follow_branch},
         {branch_end, g.branch_dir, r_b, !f.follow_branch}};
-    std::map<std::array<double, 3>, VI> shared;
+    std::map<std::array<double, 3>, int> shared;
     auto share = [&](int j) {
-      const std::vector<VI>& ring = s.JointRing(j);
-      for (VI v : ring) {
-        const Point& p = s.mesh.point(v);
+      for (int v : s.JointRing(j)) {
+        const Vec3& p = s.mesh.vertices[v];
         shared[{p.x(), p.y(), p.z()}] = v;
       }
     };
     share(i);
     share(i + 1);
-    std::map<VI, VI> vmap;
+    std::map<VI, int> vmap;
     for (FI face : tee.faces()) {
       int plane = -1;
       for (int k = 0; k < 3 && plane < 0; ++k) {
@@ -313,7 +334,7 @@ struct Bore::Impl {
     }
   }
 
-  Mesh BuildFittingMesh(int i) const {
+  TriangleMesh BuildFittingMesh(int i) const {
     Sink s(*route, n);
     EmitFitting(s, i);
     const auto& joints = route->joints();
@@ -323,9 +344,14 @@ struct Bore::Impl {
     return std::move(s.mesh);
   }
 
-  Mesh BuildRouteMesh() const {
+  TriangleMesh BuildRouteMesh() const {
     Sink s(*route, n);
     const int count = static_cast<int>(route->fittings().size());
+    // Reserve what the rings need (tees and caps add a little more).
+    size_t rings = route->joints().size();
+    for (const auto& seg : route->segments())
+      if (seg.kind == network::Segment::Kind::kArc) rings += ArcSteps(seg);
+    s.Reserve(rings * n + 1024, 2 * rings * n + 2 * n + 1024);
     for (int i = 0; i < count; ++i) EmitFitting(s, i);
     const auto& joints = route->joints();
     s.Disc(s.JointRing(0), joints[0].p, false, 0, true);
@@ -336,25 +362,38 @@ struct Bore::Impl {
 
   void BuildQueries() const {
     std::call_once(tree_once, [&] {
-      auto fit = route_mesh.property_map<FI, int>("f:fitting").first;
-      auto port = route_mesh.property_map<FI, bool>("f:port").first;
-      wall.reserve(route_mesh.number_of_faces());
-      for (FI f : route_mesh.faces()) {
-        if (port[f]) continue;
-        auto h = route_mesh.halfedge(f);
-        wall.emplace_back(route_mesh.point(route_mesh.source(h)),
-                          route_mesh.point(route_mesh.target(h)),
-                          route_mesh.point(route_mesh.target(route_mesh.next(h))));
-        wall_fitting.push_back(fit[f]);
+      const TriangleMesh& t = route_mesh;
+      wall.reserve(t.faces.size());
+      for (size_t i = 0; i < t.faces.size(); ++i) {
+        if (t.face_port[i]) continue;
+        const auto& f = t.faces[i];
+        wall.emplace_back(P(t.vertices[f[0]]), P(t.vertices[f[1]]), P(t.vertices[f[2]]));
+        wall_fitting.push_back(t.face_fitting[i]);
       }
       tree = std::make_unique<Tree>(wall.begin(), wall.end());
       tree->accelerate_distance_queries();
-      inside = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(route_mesh);
+      route_surface = ToSurfaceMesh(t);
+      inside = std::make_unique<CGAL::Side_of_triangle_mesh<Mesh, K>>(route_surface);
     });
   }
 };
 
 namespace {
+
+MeshStats StatsOf(const Mesh& m);
+
+MeshStats StatsOf(const TriangleMesh& t) {
+  Mesh m;
+  try {
+    m = ToSurfaceMesh(t);
+  } catch (const std::runtime_error&) {
+    MeshStats bad;
+    bad.vertices = t.vertices.size();
+    bad.faces = t.faces.size();
+    return bad;  // not manifold, not closed
+  }
+  return StatsOf(m);
+}
 
 MeshStats StatsOf(const Mesh& m) {
   MeshStats st;
@@ -387,26 +426,6 @@ MeshStats StatsOf(const Mesh& m) {
   return st;
 }
 
-TriangleMesh ToTriangles(const Mesh& m) {
-  TriangleMesh out;
-  std::map<VI, int> index;
-  for (VI v : m.vertices()) {
-    index[v] = static_cast<int>(out.vertices.size());
-    out.vertices.push_back(V(m.point(v)));
-  }
-  auto fit = m.property_map<FI, int>("f:fitting").first;
-  auto port = m.property_map<FI, bool>("f:port").first;
-  for (FI f : m.faces()) {
-    std::array<int, 3> tri;
-    int i = 0;
-    for (VI v : CGAL::vertices_around_face(m.halfedge(f), m)) tri[i++] = index[v];
-    out.faces.push_back(tri);
-    out.face_fitting.push_back(fit[f]);
-    out.face_port.push_back(port[f]);
-  }
-  return out;
-}
-
 }  // namespace
 
 Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Impl>()) {
@@ -421,9 +440,7 @@ Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Imp
   double half = 0.5 * options.tolerance_mm;
   double dth = 2 * std::acos(std::max(-1.0, 1 - half / r_max));
   impl_->n = std::max(8, static_cast<int>(std::ceil(2 * M_PI / std::min(dth, M_PI / 4))));
-  const int count = static_cast<int>(route.fittings().size());
   impl_->route_mesh = impl_->BuildRouteMesh();
-  (void)count;
 }
 
 Bore::~Bore() = default;
@@ -434,11 +451,9 @@ double Bore::tolerance_mm() const { return impl_->options.tolerance_mm; }
 int Bore::ring_vertices() const { return impl_->n; }
 
 MeshStats Bore::FittingStats(int fitting) const { return StatsOf(impl_->BuildFittingMesh(fitting)); }
-TriangleMesh Bore::FittingMesh(int fitting) const {
-  return ToTriangles(impl_->BuildFittingMesh(fitting));
-}
+TriangleMesh Bore::FittingMesh(int fitting) const { return impl_->BuildFittingMesh(fitting); }
 MeshStats Bore::RouteStats() const { return StatsOf(impl_->route_mesh); }
-TriangleMesh Bore::RouteMesh() const { return ToTriangles(impl_->route_mesh); }
+const TriangleMesh& Bore::RouteMesh() const { return impl_->route_mesh; }
 
 void Bore::BuildTree() const { impl_->BuildQueries(); }
 
@@ -486,7 +501,10 @@ void Bore::Write(const std::string& path) const {
                   target.extension().string());
   // A plain copy without the bool property (not every writer handles it).
   Mesh out;
-  CGAL::copy_face_graph(impl_->route_mesh, out);
+  {
+    Mesh full = ToSurfaceMesh(impl_->route_mesh);
+    CGAL::copy_face_graph(full, out);  // without the properties (not every writer handles bool)
+  }
   // Binary STL stores float32, which merges the corefined tee's close vertices: STL is written
   // as ASCII with full precision; PLY stays binary (doubles).
   const bool stl = target.extension() == ".stl" || target.extension() == ".STL";

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -65,7 +66,8 @@ class Bore {
   TriangleMesh FittingMesh(int fitting) const;
   /// The whole route as one closed mesh: walls joined at every joint, ports only at open ends.
   MeshStats RouteStats() const;
-  TriangleMesh RouteMesh() const;
+  const TriangleMesh& RouteMesh() const;
+  size_t face_count() const { return RouteMesh().faces.size(); }
 
   /// First wall hit of the ray origin + t dir (t > 0), ignoring ports. Builds the AABB tree on
   /// first use.
