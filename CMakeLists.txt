@@ -25,6 +25,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 add_subdirectory(src/standards)
 add_subdirectory(src/network)
 add_subdirectory(src/geometry)
+add_subdirectory(src/robot)
+add_subdirectory(src/kinematics)
 add_subdirectory(src/cli)
 
 if(PIPECLIMB_BUILD_TESTS)

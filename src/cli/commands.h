@@ -11,5 +11,7 @@ using Runner = std::function<int()>;
 
 void SetupInfo(CLI::App& app, Runner* run);
 void SetupExport(CLI::App& app, Runner* run);
+void SetupPaths(CLI::App& app, Runner* run);
+void SetupRobot(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

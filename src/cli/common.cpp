@@ -31,6 +31,41 @@ network::Route LoadRoute(const std::string& path) {
   return network::Route(network::LoadNetwork(path));
 }
 
+robot::Robot LoadRobotOption(const std::string& path) {
+  return path.empty() ? robot::DefaultRobot() : robot::LoadRobot(path);
+}
+
+std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
+  if (sweep_deg > 0) {
+    if (!mu.empty()) throw InputError("command line", {}, "--sweep", "give --mu or --sweep, not both");
+    if (!(sweep_deg <= 120)) throw InputError("command line", {}, "--sweep", Fixed(sweep_deg, 3) + " is outside (0, 120] degrees");
+    std::vector<double> out;
+    const int n = static_cast<int>(std::ceil(120.0 / sweep_deg - 1e-9));
+    for (int k = 0; k < n; ++k) out.push_back(k * sweep_deg);
+    return out;
+  }
+  if (mu.empty()) return {0, 30, 60};
+  if (mu == "all") {
+    std::vector<double> out;
+    for (int k = 0; k < 120; ++k) out.push_back(k);
+    return out;
+  }
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= mu.size()) {
+    size_t comma = mu.find(',', start);
+    std::string tok = mu.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    double v = std::strtod(tok.c_str(), &end);
+    if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(v) || std::abs(v) > 360)
+      throw InputError("command line", {}, "--mu", "\"" + tok + "\" is not an angle (allowed: \"all\" or degrees in [-360, 360], comma-separated, e.g. 0,30,60)");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 void CheckWritable(const std::string& path, const std::string& option) {
   namespace fs = std::filesystem;
   fs::path dir = fs::path(path).parent_path();

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "network/route.h"
+#include "robot/robot.h"
 
 namespace pipeclimb::cli {
 
@@ -30,6 +31,12 @@ int Guarded(const std::function<int()>& body);
 
 /// Loads, validates and builds the route of a network file (throws InputError).
 network::Route LoadRoute(const std::string& path);
+
+/// The built-in MPC-III, or the robot file given with --robot (throws InputError).
+robot::Robot LoadRobotOption(const std::string& path);
+
+/// Orientations from --mu ("0,30,60", "all") and --sweep STEP_DEG (0 = not given).
+std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg);
 
 /// Writes `content` to `path` through a temporary file and a rename (throws on failure).
 void WriteFileAtomic(const std::string& path, const std::string& content);

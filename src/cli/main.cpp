@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   Runner run;
   SetupInfo(app, &run);
   SetupExport(app, &run);
+  SetupPaths(app, &run);
+  SetupRobot(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -133,7 +133,7 @@ Pose SegmentPose(const Segment& seg, double u) {
   double w = seg.length > 0 ? u / seg.length : 0.0;
   pose.bore_radius = (1 - w) * seg.r0 + w * seg.r1;
   if (seg.kind == Segment::Kind::kLine) {
-    pose.p = seg.p0 + u * seg.f0.t;
+    pose.p = seg.p0 + u * seg.dir;
     pose.f = seg.f0;
   } else {
     Eigen::Matrix3d q = Eigen::AngleAxisd(u / seg.radius, seg.binormal).toRotationMatrix();
@@ -156,7 +156,7 @@ void Route::Build() {
   double s = 0;
   joints_.push_back({0, p, F, net_.fittings.front().pipe.bore_radius_mm()});
 
-  auto add_line = [&](int fit, double len, double r0, double r1) {
+  auto add_line = [&](int fit, double len, double r0, double r1, const Vec3* dir = nullptr) {
     Segment seg;
     seg.kind = Segment::Kind::kLine;
     seg.fitting = fit;
@@ -166,8 +166,9 @@ void Route::Build() {
     seg.f0 = F;
     seg.r0 = r0;
     seg.r1 = r1;
+    seg.dir = dir ? *dir : F.t;
     segments_.push_back(seg);
-    p += len * F.t;
+    p += len * seg.dir;
     s += len;
   };
 
@@ -213,10 +214,8 @@ void Route::Build() {
         // The flat side stays in line: circle centres move by (r_in - r_out) towards `flat`.
         Vec3 flat = Perpendicular(net_, f, f.flat, F.t, f.flat_loc, "flat");
         Vec3 chord = f.length_mm * F.t + (r_in - r_out) * flat;
-        const Frame axis_frame = F;
-        F = Rotate(MinimalRotation(F.t, chord.normalized()), F);
-        add_line(f.index, chord.norm(), r_in, r_out);
-        F = axis_frame;  // the pipe after it is parallel to the pipe before it
+        const Vec3 dir = chord.normalized();
+        add_line(f.index, chord.norm(), r_in, r_out, &dir);
         break;
       }
       case FittingType::kTee: {

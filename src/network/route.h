@@ -17,8 +17,10 @@ struct Frame {
   Vec3 e2 = Vec3::UnitY();
 };
 
-/// One piece of centreline. Lines carry their own tangent (an eccentric reducer's centre line
-/// is slightly inclined to the pipe axis); arcs turn about `binormal` through `angle_rad`.
+/// One piece of centreline. Lines run along `dir`, which is f0.t except in an eccentric reducer:
+/// there the circle centres move along a line inclined to the pipe axis while the frame (and so
+/// the robot's axis and its cross-sections) stays parallel to the pipe axis. Arcs turn about
+/// `binormal` through `angle_rad`.
 struct Segment {
   enum class Kind { kLine, kArc };
   Kind kind = Kind::kLine;
@@ -27,6 +29,7 @@ struct Segment {
   double length = 0;  ///< > 0
   Vec3 p0 = Vec3::Zero();
   Frame f0;           ///< frame at its start
+  Vec3 dir = Vec3::UnitZ();  ///< lines: unit direction of the centre line
   double r0 = 0, r1 = 0;  ///< bore radius at start and end (linear in between)
   // arcs
   Vec3 center = Vec3::Zero();

@@ -1,0 +1,70 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "robot/robot.h"
+
+using namespace pipeclimb;
+
+namespace {
+robot::Robot Read(const std::string& text) { return robot::ReadRobot(network::JsonDoc::Parse(text, "r.json")); }
+InputError ErrorOf(const std::string& text) {
+  try {
+    Read(text);
+  } catch (const InputError& e) {
+    return e;
+  }
+  FAIL("accepted: " << text);
+  throw;
+}
+}  // namespace
+
+TEST_CASE("The built-in MPC-III carries the paper's values and says where each comes from", "[robot]") {
+  const robot::Robot& r = robot::DefaultRobot();
+  CHECK(r.BodySpeedMmS() == Approx(50.265).margin(1e-3));
+  CHECK(r.OutputRadPerS() * 60 / (2 * M_PI) == Approx(12));  // 12 rpm (P 8)
+  CHECK(r.tilt_limit_deg == Approx(4.574).margin(5e-4));
+  CHECK(r.free_radius_mm - 1.25 == Approx(138.0));
+  for (const auto& [key, src] : r.sources) {
+    INFO(key);
+    CHECK((src.rfind("paper", 0) == 0 || src.rfind("assumed", 0) == 0));
+  }
+  // The assumed values hold the robot in a vertical climb of its own pipe (MODEL.md §7).
+  double normal = 3 * 2 * r.spring_rate_n_per_mm * (r.free_radius_mm - 138.0);
+  CHECK(r.friction_coefficient * normal > r.traction_safety_factor * r.mass_kg * 9.81);
+  // ... and its sag in a horizontal pipe (three springs at 120°: 1.5 k per module) stays inside
+  // the preload, so the top module keeps contact.
+  double sag = r.mass_kg * 9.81 / (1.5 * 2 * r.spring_rate_n_per_mm);
+  CHECK(sag < r.free_radius_mm - 138.0);
+}
+
+TEST_CASE("A robot file overrides what it gives and round-trips", "[robot]") {
+  robot::Robot r = Read(R"({"format": "pipeclimb-robot/1", "name": "heavy", "mass_kg": 5.5,
+                            "drive": {"input_rpm": 90}})");
+  CHECK(r.mass_kg == 5.5);
+  CHECK(r.input_rpm == 90);
+  CHECK(r.sources.at("mass_kg") == "file: r.json");
+  CHECK(r.reduction_k == 20);
+  robot::Robot back = Read(robot::RobotToJson(r).dump());
+  CHECK(back.mass_kg == 5.5);
+  CHECK(back.sources.at("mass_kg") == "file: r.json");
+  CHECK(back.roller_offsets_mm == r.roller_offsets_mm);
+}
+
+TEST_CASE("Bad robot files name the field and the value", "[robot]") {
+  auto e = ErrorOf(R"({"format": "pipeclimb-robot/1",
+    "mass_kg": -3})");
+  CHECK(e.field() == "mass_kg");
+  CHECK(e.loc().line == 2);
+  CHECK_THAT(e.message(), Catch::Contains("-3") && Catch::Contains("(0, 1000]"));
+  e = ErrorOf(R"({"format": "pipeclimb-robot/1", "drive": {"input_rpm": "fast"}})");
+  CHECK(e.field() == "drive.input_rpm");
+  e = ErrorOf(R"({"format": "pipeclimb-robot/1", "drive": {"rpm": 100}})");
+  CHECK(e.field() == "drive.rpm");
+  CHECK_THAT(e.message(), Catch::Contains("unknown field"));
+  e = ErrorOf(R"({"format": "pipeclimb-robot/1", "geometry": {"roller_offsets_mm": [-75, 0, 90]}})");
+  CHECK(e.field() == "geometry.roller_offsets_mm[2]");
+  e = ErrorOf(R"({"format": "pipeclimb-robot/1", "geometry": {"stroke_mm": 140}})");
+  CHECK(e.field() == "geometry.stroke_mm");
+  e = ErrorOf(R"({"format": "pipeclimb-robot/2"})");
+  CHECK(e.field() == "format");
+}
