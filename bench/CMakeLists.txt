@@ -1,2 +1,2 @@
 add_executable(pipeclimb_bench bench_route.cpp)
-target_link_libraries(pipeclimb_bench PRIVATE pc_geometry pc_network benchmark::benchmark)
+target_link_libraries(pipeclimb_bench PRIVATE pc_kinematics pc_geometry pc_network benchmark::benchmark)

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "geometry/bore.h"
+#include "kinematics/paths.h"
 #include "network/route.h"
 
 namespace {
@@ -66,6 +67,21 @@ void BM_AabbTreeBuild1000(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AabbTreeBuild1000)->Unit(benchmark::kMillisecond);
+
+// `paths --mu all` (120 orientations) on a 1,000-fitting route: the computation (issue 3: < 100 ms).
+void BM_PathsMuAll1000(benchmark::State& state) {
+  const std::string text = MeanderJson(1000);
+  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+  const auto& robot = pipeclimb::robot::DefaultRobot();
+  auto tl = pipeclimb::kinematics::MakeTimeline(route, robot);
+  for (auto _ : state) {
+    double worst = 0;
+    for (int mu = 0; mu < 120; ++mu)
+      worst = std::max(worst, pipeclimb::kinematics::ComputePaths(route, robot, tl, mu).widest_spread);
+    benchmark::DoNotOptimize(worst);
+  }
+}
+BENCHMARK(BM_PathsMuAll1000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -247,6 +247,52 @@ elif [ "$(head -c 3 "$d/X.ply")" != "ply" ]; then fail export_paper_ply_csv "X.p
 else ok export_paper_ply_csv; fi
 
 # ---------------------------------------------------------------------------------------------
+# 4b. paths and robot files (issue 3).
+# ---------------------------------------------------------------------------------------------
+run paths "$NET" --robot tests/robots/bad/negative_mass.json
+expect_err robot_negative_mass 2 'tests/robots/bad/negative_mass\.json:4:14: mass_kg: -3 .*\(0, 1000\]'
+run paths "$NET" --robot tests/robots/bad/unknown_drive_field.json
+expect_err robot_unknown_field 2 'unknown_drive_field\.json:3:39: drive\.rpm: unknown field.*input_rpm'
+run paths "$NET" --robot tests/robots/bad/roller_outside_module.json
+expect_err robot_roller_outside 2 'roller_outside_module\.json:3:[0-9]+: geometry\.roller_offsets_mm\[2\]: 90 mm .*75'
+run robot show --robot tests/robots/bad/rpm_is_string.json
+expect_err robot_rpm_string 2 'rpm_is_string\.json:3:[0-9]+: drive\.input_rpm: "fast" .*number'
+run paths "$NET" --mu 0,abc
+expect_err paths_mu_not_a_number 2 '--mu: "abc" is not an angle'
+run paths "$NET" --mu 0 --sweep 10
+expect_err paths_mu_and_sweep 2 '--sweep'
+
+run paths "$NET" --json
+if [ "$RC" -ne 0 ]; then fail paths_json_table_I "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+else
+  why=$(python3 -c '
+import json, sys, math
+d = json.load(open(sys.argv[1]))
+want = {0: [0.6706, 1.1647, 1.1647], 30: [0.7148, 1.2852, 1.0000], 60: [0.8353, 1.3294, 0.8353]}
+paper = {0: [33.69, 58.51, 58.51], 30: [35.90, 64.57, 50.24], 60: [41.96, 66.78, 41.96]}
+errs = []
+if abs(d["body_speed_mm_s"] - 50.27) > 0.005: errs.append("body speed %r" % d["body_speed_mm_s"])
+if abs(d["traverse_time_s"] - 56.2) > 0.05: errs.append("traverse %r" % d["traverse_time_s"])
+for o in d["orientations"]:
+    mu = int(o["mu_deg"])
+    if [t["id"] for t in o["tracks"]] != ["A", "B", "C"]: errs.append("track order")
+    for seg in o["segments"]:
+        if seg["index"] not in (1, 3): continue
+        for i, t in enumerate(seg["tracks"]):
+            if round(t["speed_ratio"], 4) != want[mu][i]: errs.append("mu %d seg %d %s ratio %r" % (mu, seg["index"], t["id"], t["speed_ratio"]))
+            ref = paper[mu][i] * math.pi / 3.14
+            if abs(t["speed_mm_s"] - ref) / ref > 5e-4: errs.append("mu %d %s speed %r vs %r" % (mu, t["id"], t["speed_mm_s"], ref))
+print("; ".join(errs))
+' "$OUT" 2>&1)
+  if [ -z "$why" ]; then ok paths_json_table_I; else fail paths_json_table_I "$why"; fi
+fi
+run paths "$NET" --mu all --csv
+rows=$(grep -c '^"' "$OUT")
+if [ "$RC" -eq 0 ] && [ "$rows" -eq $((120 * 5 * 3)) ]; then ok paths_mu_all_csv_rows; else fail paths_mu_all_csv_rows "rc $RC, $rows rows (want 1800)"; fi
+run robot show
+if [ "$RC" -eq 0 ] && grep -q '"pipeclimb-robot/1"' "$OUT"; then ok robot_show_default; else fail robot_show_default "rc $RC"; fi
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)
