@@ -125,7 +125,8 @@ class LocatingHandler : public nlohmann::json_sax<json> {
                        "nesting deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
 
-  // Line and column of an offset; offsets asked for only grow, so the scan is linear overall.
+  // 1-based line and column (columns count bytes) of an offset; offsets asked for only grow, so
+  // the scan is linear over the whole file.
   SourceLoc Loc(size_t offset) {
     if (offset < cursor_) {
       cursor_ = 0;
@@ -207,19 +208,6 @@ class LocatingHandler : public nlohmann::json_sax<json> {
 };
 
 }  // namespace
-
-SourceLoc LocOfOffset(const std::string& text, size_t offset) {
-  SourceLoc loc{1, 1};
-  for (size_t i = 0; i < offset && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++loc.line;
-      loc.column = 1;
-    } else {
-      ++loc.column;
-    }
-  }
-  return loc;
-}
 
 JsonDoc JsonDoc::Parse(const std::string& text, const std::string& file) {
   JsonDoc doc;

@@ -31,9 +31,6 @@ class JsonDoc {
   std::unordered_map<std::string, SourceLoc> locs_;
 };
 
-/// 1-based line and column of a byte offset in `text` (columns count bytes).
-SourceLoc LocOfOffset(const std::string& text, size_t offset);
-
 /// A JSON pointer as a field name for messages: "/route/3/angle_deg" -> "route[3].angle_deg".
 std::string FieldName(const std::string& pointer);
 
