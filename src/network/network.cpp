@@ -353,8 +353,11 @@ std::string Fitting::Describe() const {
       os << (eccentric ? "eccentric" : "concentric") << " reducer to " << pipe_out.Describe();
       break;
     case FittingType::kTee:
-      os << (branch.id_mm < pipe.id_mm ? "reducing tee" : "tee")
-         << (follow_branch ? " (into branch)" : " (run)");
+      if (branch.id_mm < pipe.id_mm)
+        os << "reducing tee, branch " << branch.Describe();
+      else
+        os << "tee";
+      os << (follow_branch ? " (into branch)" : " (run)");
       break;
     case FittingType::kCap: os << "cap"; break;
   }
