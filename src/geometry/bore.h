@@ -51,7 +51,8 @@ struct TriangleMesh {
 
 class Bore {
  public:
-  /// Meshes every fitting of the route. Throws std::runtime_error on an internal meshing failure.
+  /// Meshes every fitting of the route, which must outlive the Bore (it is referred to, not
+  /// copied). Throws std::runtime_error on an internal meshing failure.
   explicit Bore(const network::Route& route, MeshOptions options = {});
   ~Bore();
   Bore(Bore&&) noexcept;
