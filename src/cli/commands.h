@@ -13,5 +13,7 @@ void SetupInfo(CLI::App& app, Runner* run);
 void SetupExport(CLI::App& app, Runner* run);
 void SetupPaths(CLI::App& app, Runner* run);
 void SetupRobot(CLI::App& app, Runner* run);
+void SetupCheck(CLI::App& app, Runner* run);
+void SetupEnvelope(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

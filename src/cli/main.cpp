@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   SetupExport(app, &run);
   SetupPaths(app, &run);
   SetupRobot(app, &run);
+  SetupEnvelope(app, &run);
+  SetupCheck(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -195,6 +196,30 @@ struct Bore::Impl {
   mutable std::vector<int> wall_fitting;
   mutable std::unique_ptr<Tree> tree;
   mutable std::unique_ptr<CGAL::Side_of_triangle_mesh<Mesh, K>> inside;
+  // One tree per fitting over its wall faces, for the neighbourhood queries.
+  struct FittingTree {
+    std::once_flag once;
+    std::vector<Tri> tris;
+    std::unique_ptr<Tree> tree;
+  };
+  mutable std::vector<std::unique_ptr<FittingTree>> fitting_trees;
+
+  const Tree* FittingTreeOf(int f) const {
+    FittingTree& ft = *fitting_trees[f];
+    std::call_once(ft.once, [&] {
+      const TriangleMesh& t = route_mesh;
+      for (size_t i = 0; i < t.faces.size(); ++i) {
+        if (t.face_port[i] || t.face_fitting[i] != f) continue;
+        const auto& fc = t.faces[i];
+        ft.tris.emplace_back(P(t.vertices[fc[0]]), P(t.vertices[fc[1]]), P(t.vertices[fc[2]]));
+      }
+      if (!ft.tris.empty()) {
+        ft.tree = std::make_unique<Tree>(ft.tris.begin(), ft.tris.end());
+        ft.tree->accelerate_distance_queries();
+      }
+    });
+    return ft.tree.get();
+  }
 
   // Arc rings: sagitta of the extrados line within half the tolerance.
   int ArcSteps(const network::Segment& seg) const {
@@ -441,6 +466,8 @@ Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Imp
   double dth = 2 * std::acos(std::max(-1.0, 1 - half / r_max));
   impl_->n = std::max(8, static_cast<int>(std::ceil(2 * M_PI / std::min(dth, M_PI / 4))));
   impl_->route_mesh = impl_->BuildRouteMesh();
+  for (size_t i = 0; i < route.fittings().size(); ++i)
+    impl_->fitting_trees.push_back(std::make_unique<Impl::FittingTree>());
 }
 
 Bore::~Bore() = default;
@@ -476,6 +503,38 @@ std::optional<RayHit> Bore::Ray(const Vec3& origin, const Vec3& dir) const {
 double Bore::Distance(const Vec3& p) const {
   impl_->BuildQueries();
   return std::sqrt(CGAL::to_double(impl_->tree->squared_distance(P(p))));
+}
+
+std::optional<RayHit> Bore::RayNear(const Vec3& origin, const Vec3& dir, int fitting) const {
+  K::Ray_3 ray(P(origin), K::Vector_3(dir.x(), dir.y(), dir.z()));
+  std::optional<RayHit> best;
+  const int n = static_cast<int>(impl_->fitting_trees.size());
+  for (int f = std::max(0, fitting - 1); f <= std::min(n - 1, fitting + 1); ++f) {
+    const Impl::Tree* tree = impl_->FittingTreeOf(f);
+    if (!tree) continue;
+    auto hit = tree->first_intersection(ray);
+    if (!hit) continue;
+    Vec3 pt;
+    if (const Point* p = boost::get<Point>(&hit->first))
+      pt = V(*p);
+    else if (const K::Segment_3* sg = boost::get<K::Segment_3>(&hit->first))
+      pt = V(sg->source());
+    else
+      continue;
+    double d = (pt - origin).norm();
+    if (!best || d < best->distance_mm) best = RayHit{d, pt, f};
+  }
+  return best;
+}
+
+double Bore::DistanceNear(const Vec3& p, int fitting) const {
+  double best = std::numeric_limits<double>::infinity();
+  const int n = static_cast<int>(impl_->fitting_trees.size());
+  for (int f = std::max(0, fitting - 1); f <= std::min(n - 1, fitting + 1); ++f) {
+    const Impl::Tree* tree = impl_->FittingTreeOf(f);
+    if (tree) best = std::min(best, std::sqrt(CGAL::to_double(tree->squared_distance(P(p)))));
+  }
+  return best;
 }
 
 bool Bore::Inside(const Vec3& p) const {

@@ -75,6 +75,13 @@ class Bore {
   std::optional<RayHit> Ray(const Vec3& origin, const Vec3& dir) const;
   /// Distance from p to the nearest wall face.
   double Distance(const Vec3& p) const;
+
+  /// First wall hit of the ray among fitting `fitting` and its two neighbours, using one small
+  /// AABB tree per fitting (built on first use): the fast way to cast the short rays of the
+  /// suspension model, which never leave the neighbourhood of the pose.
+  std::optional<RayHit> RayNear(const Vec3& origin, const Vec3& dir, int fitting) const;
+  /// Distance from p to the nearest wall face of fitting `fitting` and its neighbours.
+  double DistanceNear(const Vec3& p, int fitting) const;
   /// Is p inside the route's closed bore mesh?
   bool Inside(const Vec3& p) const;
   /// Builds the query structures now (otherwise built on first query).

@@ -1,0 +1,31 @@
+// What `envelope` and `check` share: the route with its wall model (and the bore mesh when a
+// fitting or the mode needs it).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "analysis/wall.h"
+#include "cli/common.h"
+
+namespace pipeclimb::cli {
+
+struct WallOptions {
+  std::string wall = "auto";  ///< auto | mesh
+  double tolerance_mm = 0.2;
+};
+
+void AddWallOptions(CLI::App* sub, WallOptions* opt);
+
+/// A route with the query structures the suspension model needs. Not movable: the wall model
+/// refers to the route and the bore.
+struct AnalysedRoute {
+  AnalysedRoute(const std::string& path, const WallOptions& opt);
+  network::Route route;
+  std::unique_ptr<geometry::Bore> bore;
+  std::unique_ptr<analysis::WallModel> wall;
+};
+
+}  // namespace pipeclimb::cli
