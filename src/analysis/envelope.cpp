@@ -1,5 +1,7 @@
 #include "analysis/envelope.h"
 
+#include "kinematics/paths.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -32,7 +34,8 @@ std::string_view ToString(Status s) {
 }
 
 std::vector<double> Stations(const network::Route& route, const robot::Robot& robot, double step) {
-  const double a = 0.5 * robot.robot_length_mm, b = route.length() - 0.5 * robot.robot_length_mm;
+  const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  const double a = tl.start_s_mm, b = tl.end_s_mm;
   std::vector<double> s;
   const int n = std::max(1, static_cast<int>(std::ceil((b - a) / step - 1e-9)));
   for (int k = 0; k <= n; ++k) s.push_back(std::min(b, a + k * step));
@@ -135,12 +138,15 @@ std::vector<Verdict> Verdicts(const network::Route& route, const robot::Robot& r
     at(chassis, p.chassis_clearance_mm - robot.clearance_margin_mm, -1, p, [&] { return
        "chassis " + F(p.chassis_clearance_mm) + " mm from the wall, margin " + F(robot.clearance_margin_mm) + " mm"; });
     const double weight = robot.mass_kg * kGravity;
-    const double need = robot.traction_safety_factor * weight * std::max(0.0, p.climb);
     TractionCapacity c = Capacity(robot, p);
+    const double rolling = robot.rolling_resistance_coefficient *
+                           (p.modules[0].normal_n + p.modules[1].normal_n + p.modules[2].normal_n);
+    const double need = robot.traction_safety_factor * weight * std::max(0.0, p.climb) + rolling;
     at(traction, c.ood3 - need, -1, p, [&] { return
-         "3-OOD traction " + F(c.ood3, 1) + " N (3 mu min N) against " + F(need, 1) + " N (" +
-             F(robot.traction_safety_factor, 2) + " x weight along the pipe); cascade " + F(c.cascade, 1) +
-             " N, locked " + F(c.locked, 1) + " N"; });
+         "3-OOD traction " + F(c.ood3, 1) + " N (3 mu min N: equal output torques) against " + F(need, 1) +
+             " N (" + F(robot.traction_safety_factor, 2) + " x weight along the pipe + rolling resistance " +
+             F(rolling, 1) + " N); cascade " + F(c.cascade, 1) + " N, locked " + F(c.locked, 1) + " N" +
+             (c.ood3 <= 0 ? "; a module without normal force lets its output spin free, so the open differential passes no torque" : ""); });
   }
   // Branch: a route into a tee's branch cannot be followed.
   int turns = 0;

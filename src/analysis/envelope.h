@@ -9,8 +9,8 @@
 
 namespace pipeclimb::analysis {
 
-/// Body-centre stations: from L_R/2 to length - L_R/2 at `step_mm`, plus every fitting boundary
-/// in that range.
+/// Body-centre stations over the traverse of kinematics::MakeTimeline at `step_mm`, plus every
+/// fitting boundary in it. Throws std::invalid_argument if the route is shorter than the robot.
 std::vector<double> Stations(const network::Route& route, const robot::Robot& robot, double step_mm);
 
 struct OrientationEnvelope {

@@ -64,6 +64,8 @@ ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_
       double cr = (cons[i].a_f * cons[j].b - cons[i].b * cons[j].a_f) / det;
       consider(cf, cr);
     }
+  best_f = std::max(0.0, best_f);  // feasible to 1e-9: no "-0.000"
+  best_r = std::max(0.0, best_r);
   ModuleState m;
   m.c_front = best_f;
   m.c_rear = best_r;
@@ -141,8 +143,13 @@ PoseState PoseSolver::Solve(double s, double mu_deg, double guess_e1, double gue
   // Chord Newton with the stiffness of the modules in contact (d(sum N u)/d delta = sum K u u^T).
   for (int it = 0; it < 60 && !st.balanced; ++it) {
     Eigen::Matrix2d J = 1e-3 * K * Eigen::Matrix2d::Identity();
+    int touching = 0;
     for (int i = 0; i < 3; ++i)
-      if (mods[i].contacts > 0) J += K * uu[i] * uu[i].transpose();
+      if (mods[i].contacts > 0) {
+        J += K * uu[i] * uu[i].transpose();
+        ++touching;
+      }
+    if (touching == 0) break;  // nothing touches the wall: nothing can hold the body
     Eigen::Vector2d step = -J.ldlt().solve(f);
     if (step.norm() > 5) step *= 5 / step.norm();
     // Backtrack until the residual falls.
@@ -159,6 +166,12 @@ PoseState PoseSolver::Solve(double s, double mu_deg, double guess_e1, double gue
     f = fn;
     st.balanced = f.norm() < tol;
     if (d.norm() > robot_.free_radius_mm) break;  // no equilibrium: nothing holds the body
+  }
+  if (!st.balanced) {
+    // No equilibrium (a module over an opening, a bore out of reach): report the modules at the
+    // guessed offset rather than wherever the iteration wandered.
+    d = Eigen::Vector2d(guess_e1, guess_e2);
+    mods = ModulesAlong(pose, u, d.x(), d.y());
   }
   st.delta_e1 = d.x();
   st.delta_e2 = d.y();

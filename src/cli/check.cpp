@@ -44,7 +44,10 @@ int RunCheck(const CheckOptions& opt) {
   std::vector<double> mus = ParseMuOption(opt.mu == "all" && opt.sweep_deg > 0 ? "" : opt.mu, opt.sweep_deg);
   robot::Robot robot = LoadRobotOption(opt.robot);
   std::vector<std::unique_ptr<AnalysedRoute>> routes;
-  for (const auto& path : opt.networks) routes.push_back(std::make_unique<AnalysedRoute>(path, opt.wall));
+  for (const auto& path : opt.networks) {
+    routes.push_back(std::make_unique<AnalysedRoute>(path, opt.wall));
+    CheckRouteFitsRobot(routes.back()->route, robot);
+  }
   bool any_fail = false;
   nlohmann::json docs = nlohmann::json::array();
   for (size_t n = 0; n < routes.size(); ++n) {

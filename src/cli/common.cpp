@@ -1,5 +1,7 @@
 #include "cli/common.h"
 
+#include "kinematics/paths.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -33,6 +35,14 @@ network::Route LoadRoute(const std::string& path) {
 
 robot::Robot LoadRobotOption(const std::string& path) {
   return path.empty() ? robot::DefaultRobot() : robot::LoadRobot(path);
+}
+
+void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot) {
+  try {
+    kinematics::MakeTimeline(route, robot);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(route.network().file, {}, "route", e.what());
+  }
 }
 
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {

@@ -35,6 +35,9 @@ network::Route LoadRoute(const std::string& path);
 /// The built-in MPC-III, or the robot file given with --robot (throws InputError).
 robot::Robot LoadRobotOption(const std::string& path);
 
+/// Throws InputError (naming the file) when the route is shorter than the robot.
+void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot);
+
 /// Orientations from --mu ("0,30,60", "all") and --sweep STEP_DEG (0 = not given).
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg);
 

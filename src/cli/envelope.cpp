@@ -51,6 +51,7 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   std::vector<double> mus = ParseMuOption(opt.mu, opt.sweep_deg);
   robot::Robot robot = LoadRobotOption(opt.robot);
   AnalysedRoute ar(opt.network, opt.wall);
+  CheckRouteFitsRobot(ar.route, robot);
   const network::Network& net = ar.route.network();
   analysis::PoseSolver solver(ar.route, robot, *ar.wall);
   const auto stations = analysis::Stations(ar.route, robot, opt.step_mm);

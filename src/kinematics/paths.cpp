@@ -32,6 +32,12 @@ Timeline MakeTimeline(const network::Route& route, const robot::Robot& robot) {
   t.body_speed_mm_s = robot.BodySpeedMmS();
   t.start_s_mm = 0.5 * robot.robot_length_mm;
   t.end_s_mm = route.length() - 0.5 * robot.robot_length_mm;
+  const auto& last = route.network().fittings.back();
+  if (last.type == network::FittingType::kCap) {
+    // A capped end: the robot's front stops where the cap's dished head begins.
+    const double head = 0.5 * last.pipe.bore_radius_mm();
+    t.end_s_mm = route.fittings().back().s0 + last.length_mm - head - 0.5 * robot.robot_length_mm;
+  }
   if (t.end_s_mm < t.start_s_mm)
     throw std::invalid_argument("the route (" + std::to_string(route.length()) +
                                 " mm) is shorter than the robot (" +

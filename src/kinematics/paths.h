@@ -47,7 +47,7 @@ struct OrientationPaths {
 struct Timeline {
   double body_speed_mm_s = 0;  ///< v_R = j omega_u / k x sprocket radius (P 8)
   double start_s_mm = 0;       ///< the body centre starts L_R/2 into the route
-  double end_s_mm = 0;         ///< and stops L_R/2 before its end
+  double end_s_mm = 0;         ///< and stops L_R/2 before its end (before a cap's head)
   double traverse_time_s = 0;
 };
 
