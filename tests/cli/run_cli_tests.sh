@@ -293,6 +293,48 @@ run robot show
 if [ "$RC" -eq 0 ] && grep -q '"pipeclimb-robot/1"' "$OUT"; then ok robot_show_default; else fail robot_show_default "rc $RC"; fi
 
 # ---------------------------------------------------------------------------------------------
+# 4c. check and envelope (issue 4): verdicts, margins, exit codes.
+# ---------------------------------------------------------------------------------------------
+run check "$NET" --mu 0,30,60 --step-mm 10
+if [ "$RC" -eq 0 ] && grep -Eq 'PASS' "$OUT" && grep -Eq '^contact +warn' "$OUT"; then ok check_paper_passes; else fail check_paper_passes "rc $RC: $(head -c 300 "$OUT")"; fi
+run check "$NET" --mu 0,30,60 --step-mm 10 --strict
+if [ "$RC" -eq 1 ]; then ok check_strict_warning_fails; else fail check_strict_warning_fails "$(rc_why 1)"; fi
+run check networks/too-big-nps12.json --mu 0 --step-mm 20
+if [ "$RC" -eq 1 ] && grep -Eq '^fit +fail +-12\.36 mm' "$OUT" && grep -q 'no wall contact' "$OUT"; then ok check_nps12_fails_fit; else fail check_nps12_fails_fit "rc $RC: $(grep '^fit' "$OUT")"; fi
+run check networks/too-small-nps8.json --mu 0 --step-mm 20
+if [ "$RC" -eq 1 ] && grep -Eq '^fit +fail +-21\.89 mm' "$OUT" && grep -q 'cannot enter' "$OUT"; then ok check_nps8_fails_fit; else fail check_nps8_fails_fit "rc $RC: $(grep '^fit' "$OUT")"; fi
+run check tests/networks/tee-into-branch.json --mu 0 --step-mm 20
+if [ "$RC" -eq 1 ] && grep -Eq '^branch +fail .*cannot steer' "$OUT"; then ok check_tee_branch_fails; else fail check_tee_branch_fails "rc $RC: $(grep '^branch' "$OUT")"; fi
+run check "$NET" --mu 0 --step-mm 20 --json
+if [ "$RC" -ne 0 ]; then fail check_json_keys "$(rc_why 0)"
+else
+  why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+errs = []
+if d.get("verdict") != "pass": errs.append("verdict %r" % d.get("verdict"))
+names = [c["name"] for c in d["checks"]]
+if names != ["fit", "stroke", "tilt", "contact", "chassis", "traction", "branch"]: errs.append("names %r" % names)
+for c in d["checks"]:
+    for k in ("name", "status", "margin", "unit", "mu_deg", "module", "where", "message"):
+        if k not in c: errs.append("%s lacks %s" % (c.get("name"), k))
+    if set(c["where"]) != {"index", "type", "s_mm"}: errs.append("where %r" % c["where"])
+print("; ".join(errs))
+' "$OUT" 2>&1)
+  if [ -z "$why" ]; then ok check_json_keys; else fail check_json_keys "$why"; fi
+fi
+run check tests/bad/zero_length.json
+expect_err check_bad_network 2 'tests/bad/zero_length\.json:8:36'
+run check "$NET" --step-mm 0
+expect_err check_bad_step 2 '--step-mm'
+run check "$NET" --wall exact
+expect_err check_bad_wall_mode 2 '--wall'
+run envelope "$NET" --mu 30 --step-mm 50 --csv
+if [ "$RC" -eq 0 ] && head -1 "$OUT" | grep -q '^mu_deg,s_mm,index,type,module,c_front_mm,c_rear_mm,tilt_deg,contacts' && [ "$(wc -l < "$OUT")" -gt 100 ]; then ok envelope_csv; else fail envelope_csv "rc $RC"; fi
+run envelope "$NET" --mu 0 --step-mm 50
+if [ "$RC" -eq 0 ] && grep -q '^ *route' "$OUT"; then ok envelope_table; else fail envelope_table "rc $RC"; fi
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)
