@@ -5,18 +5,18 @@
 set -euo pipefail
 cd "$(dirname -- "${BASH_SOURCE[0]}")/.."
 bin=${1:-build/src/cli/pipeclimb}
-net=networks/mpc3-paper.json
-run() {
-  local start end
-  start=$(date +%s.%N)
-  taskset -c 0 "$bin" check "$net" --mu all --step-mm 1 "$@" >/dev/null || true
-  end=$(date +%s.%N)
-  echo "$end - $start" | bc -l
-}
-best_auto=1e9
-for i in 1 2 3; do t=$(run); best_auto=$(echo "if ($t < $best_auto) $t else $best_auto" | bc -l); done
-t_mesh=$(run --wall mesh)
-printf 'check --mu all --step-mm 1, paper network, one core\n'
-printf '  analytic (auto): %.2f s (best of 3)\n' "$best_auto"
-printf '  mesh (--wall mesh, 0.2 mm): %.2f s\n' "$t_mesh"
-printf '  mesh / analytic: %.1f x\n' "$(echo "$t_mesh / $best_auto" | bc -l)"
+python3 - "$bin" <<'PY'
+import subprocess, sys, time
+bin = sys.argv[1]
+cmd = ["taskset", "-c", "0", bin, "check", "networks/mpc3-paper.json", "--mu", "all", "--step-mm", "1"]
+def run(extra):
+    t = time.perf_counter()
+    subprocess.run(cmd + extra, stdout=subprocess.DEVNULL, check=False)
+    return time.perf_counter() - t
+auto = min(run([]) for _ in range(3))
+mesh = run(["--wall", "mesh"])
+print("check --mu all --step-mm 1, paper network, one core")
+print("  analytic (auto): %.2f s (best of 3)" % auto)
+print("  mesh (--wall mesh, 0.2 mm): %.2f s" % mesh)
+print("  mesh / analytic: %.1f x" % (mesh / auto))
+PY
