@@ -15,5 +15,6 @@ void SetupPaths(CLI::App& app, Runner* run);
 void SetupRobot(CLI::App& app, Runner* run);
 void SetupCheck(CLI::App& app, Runner* run);
 void SetupEnvelope(CLI::App& app, Runner* run);
+void SetupSimulate(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   SetupRobot(app, &run);
   SetupEnvelope(app, &run);
   SetupCheck(app, &run);
+  SetupSimulate(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

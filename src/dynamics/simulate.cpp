@@ -1,0 +1,289 @@
+#include "dynamics/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "analysis/envelope.h"
+#include "kinematics/paths.h"
+
+namespace pipeclimb::dynamics {
+namespace {
+
+constexpr double kG = analysis::kGravity;
+
+// What the dynamics needs at a body-centre station (s in mm).
+struct Station {
+  double s_mm;
+  std::array<double, 3> normal_n;  // from the suspension model
+  std::array<double, 3> w;         // ground-speed weights 1 - kappa r cos(theta_i)
+  std::array<double, 3> w_design;  // the same for the scheduled drive's design orientation
+  double climb;                    // t . z
+  double z_mm;                     // height of the body centre
+};
+
+class Table {
+ public:
+  Table(const network::Route& route, const robot::Robot& robot, const analysis::WallModel& wall,
+        double mu, double design_mu, double step) {
+    analysis::PoseSolver solver(route, robot, wall);
+    auto stations = analysis::Stations(route, robot, step);
+    analysis::OrientationEnvelope env = analysis::ComputeEnvelope(solver, stations, mu);
+    for (const auto& p : env.poses) {
+      network::Pose pose = route.At(p.s);
+      Station st;
+      st.s_mm = p.s;
+      // Ground-speed weights averaged over the module's length: a track touches the wall along
+      // it, so entering a bend its speed changes over one module length, not in a jump.
+      const int kSub = 31;
+      const double L = robot.module_length_mm;
+      for (int i = 0; i < 3; ++i) st.normal_n[i] = p.modules[i].normal_n, st.w[i] = 0, st.w_design[i] = 0;
+      for (int k = 0; k < kSub; ++k) {
+        network::Pose q = route.At(p.s - 0.5 * L + L * (k + 0.5) / kSub);
+        auto u = kinematics::ModuleDirections(q.f, mu);
+        auto ud = kinematics::ModuleDirections(q.f, design_mu);
+        for (int i = 0; i < 3; ++i) {
+          st.w[i] += (1 - q.curvature * q.bore_radius * u[i].dot(q.normal)) / kSub;
+          st.w_design[i] += (1 - q.curvature * q.bore_radius * ud[i].dot(q.normal)) / kSub;
+        }
+      }
+      st.climb = pose.f.t.z();
+      st.z_mm = pose.p.z();
+      rows_.push_back(st);
+    }
+  }
+  // Linear interpolation in s (clamped at the ends).
+  Station At(double s_mm) const {
+    if (s_mm <= rows_.front().s_mm) return rows_.front();
+    if (s_mm >= rows_.back().s_mm) return rows_.back();
+    auto it = std::upper_bound(rows_.begin(), rows_.end(), s_mm,
+                               [](double v, const Station& r) { return v < r.s_mm; });
+    const Station& b = *it;
+    const Station& a = *(it - 1);
+    double t = (s_mm - a.s_mm) / (b.s_mm - a.s_mm);
+    Station o;
+    o.s_mm = s_mm;
+    for (int i = 0; i < 3; ++i) {
+      o.normal_n[i] = a.normal_n[i] + t * (b.normal_n[i] - a.normal_n[i]);
+      o.w[i] = a.w[i] + t * (b.w[i] - a.w[i]);
+      o.w_design[i] = a.w_design[i] + t * (b.w_design[i] - a.w_design[i]);
+    }
+    o.climb = a.climb + t * (b.climb - a.climb);
+    o.z_mm = a.z_mm + t * (b.z_mm - a.z_mm);
+    return o;
+  }
+  const std::vector<Station>& rows() const { return rows_; }
+
+ private:
+  std::vector<Station> rows_;
+};
+
+}  // namespace
+
+double Energy::BalanceError() const {
+  if (motor_j == 0) return 0;
+  return (motor_j - potential_j - kinetic_j - slip_j - rolling_j) / motor_j;
+}
+
+SimResult Simulate(const network::Route& route, const robot::Robot& robot,
+                   const analysis::WallModel& wall, double mu_deg, const SimOptions& opt) {
+  const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  const Table table(route, robot, wall, mu_deg, opt.design_mu_deg, opt.station_step_mm);
+  const double m = robot.mass_kg;
+  const double rho = 0.5e-3 * robot.sprocket_diameter_mm;  // m
+  const double I = robot.output_inertia_kg_m2;
+  const double mu_f = robot.friction_coefficient;
+  const double vc = 1e-3 * robot.creep_speed_mm_s;  // m/s
+  const double crr = robot.rolling_resistance_coefficient;
+  const double w_out = robot.OutputRadPerS();  // nominal output speed
+
+  DriveMap drive = MakeDrive(opt.layout, robot, opt.cascade_z, Eigen::Vector3d::Constant(w_out));
+  const bool prescribed = drive.free.cols() == 0;
+  const int nq = static_cast<int>(drive.free.cols());
+  const Eigen::Vector3d omega_p = drive.Particular();
+  const Eigen::MatrixXd Fr = drive.free;
+  Eigen::MatrixXd Mq_inv;
+  if (nq > 0) Mq_inv = (I * Fr.transpose() * Fr).inverse();
+
+  // State x = [s (m), v (m/s), q (free output coordinates)].
+  const int nx = 2 + nq;
+  auto omega_of = [&](const Eigen::VectorXd& x, const Station& st) -> Eigen::Vector3d {
+    if (opt.layout == Layout::kScheduled)
+      return w_out * Eigen::Vector3d(st.w_design[0], st.w_design[1], st.w_design[2]);
+    if (prescribed) return omega_p;
+    return omega_p + Fr * x.tail(nq);
+  };
+  struct Eval {
+    Eigen::VectorXd f;
+    Eigen::Vector3d omega, force, slip, ground;
+    double rolling = 0;
+    Station st;
+  };
+  auto eval = [&](const Eigen::VectorXd& x) {
+    Eval e;
+    e.st = table.At(1e3 * x[0]);
+    const double v = x[1];
+    e.omega = omega_of(x, e.st);
+    double sum_n = 0, push = 0;
+    for (int i = 0; i < 3; ++i) {
+      e.ground[i] = v * e.st.w[i];
+      e.slip[i] = rho * e.omega[i] - e.ground[i];
+      e.force[i] = mu_f * e.st.normal_n[i] * std::tanh(e.slip[i] / vc);
+      push += e.force[i] * e.st.w[i];
+      sum_n += e.st.normal_n[i];
+    }
+    e.rolling = crr * sum_n * std::tanh(v / vc);
+    e.f.resize(nx);
+    e.f[0] = v;
+    e.f[1] = (push - m * kG * e.st.climb - e.rolling) / m;
+    if (nq > 0) e.f.tail(nq) = Mq_inv * (Fr.transpose() * (-rho * e.force));
+    return e;
+  };
+
+  SimResult res;
+  SimSummary& sum = res.summary;
+  sum.kinematic_time_s = tl.traverse_time_s;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(nx);
+  x[0] = 1e-3 * tl.start_s_mm;
+  // Outputs at the nominal speed (the motor already running), body at rest.
+  if (nq > 0) x.tail(nq) = Fr.transpose() * (Eigen::Vector3d::Constant(w_out) - omega_p);
+  const double s_end = 1e-3 * tl.end_s_mm;
+  const double t_max = opt.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
+  const double dt = opt.dt_s;
+  Eval cur = eval(x);
+  double t = 0;
+  std::array<double, 3> slip2{};
+  auto record = [&](const Eval& e, double power, double v) {
+    if (!opt.record) return;
+    Sample smp;
+    smp.t_s = t;
+    smp.s_mm = 1e3 * x[0];
+    smp.v_mm_s = 1e3 * v;
+    for (int i = 0; i < 3; ++i) {
+      smp.u_mm_s[i] = 1e3 * rho * e.omega[i];
+      smp.g_mm_s[i] = 1e3 * e.ground[i];
+      smp.slip_mm_s[i] = 1e3 * e.slip[i];
+      smp.force_n[i] = e.force[i];
+      smp.normal_n[i] = e.st.normal_n[i];
+    }
+    smp.motor_power_w = power;
+    const double wu = robot.input_rpm * 2 * M_PI / 60.0;
+    smp.motor_torque_nm = power / wu;
+    res.series.push_back(smp);
+  };
+  record(cur, 0, x[1]);
+  Eigen::VectorXd scale(nx);
+  scale << 1e-3, 1e-3, Eigen::VectorXd::Constant(nq, 1e-2);
+  auto merit = [&](const Eigen::VectorXd& G) { return (G.array() / scale.array()).matrix().squaredNorm(); };
+  // One backward-Euler step of size h: G(y) = y - x - h f(y) = 0 by Newton with a
+  // finite-difference Jacobian and a backtracking line search (the traction law saturates, so
+  // plain Newton overshoots). False when it does not converge.
+  auto solve = [&](double h, Eigen::VectorXd& y, Eval& ey) {
+    y = x;
+    ey = cur;
+    Eigen::VectorXd G = y - x - h * ey.f;
+    double phi = merit(G);
+    for (int it = 0; it < 40; ++it) {
+      if (phi < 1e-14) return true;  // |G| below 1e-7 of its scale
+      Eigen::MatrixXd J(nx, nx);
+      for (int c = 0; c < nx; ++c) {
+        Eigen::VectorXd yp = y;
+        double d = 1e-8 * std::max(1.0, std::abs(y[c]));
+        yp[c] += d;
+        J.col(c) = ((yp - x - h * eval(yp).f) - G) / d;
+      }
+      Eigen::VectorXd step = J.partialPivLu().solve(-G);
+      double lam = 1;
+      bool moved = false;
+      for (int b = 0; b < 30 && !moved; ++b, lam *= 0.5) {
+        Eigen::VectorXd yt = y + lam * step;
+        Eval et = eval(yt);
+        Eigen::VectorXd Gt = yt - x - h * et.f;
+        double pt = merit(Gt);
+        if (pt < (1 - 1e-4 * lam) * phi) {
+          y = yt;
+          ey = et;
+          G = Gt;
+          phi = pt;
+          moved = true;
+        }
+      }
+      if (!moved) return phi < 1e-10;
+    }
+    return phi < 1e-10;
+  };
+  double h = dt;
+  // Stall detection: less than a fifth of the nominal progress over a second of robot time.
+  double check_t = 1.0, check_s = x[0];
+  const double v_nom = rho * w_out;
+  while (t < t_max) {
+    if (t >= check_t) {
+      if (x[0] - check_s < 0.2 * v_nom * 1.0) break;
+      check_t = t + 1.0;
+      check_s = x[0];
+    }
+    Eigen::VectorXd y;
+    Eval ey;
+    if (!solve(h, y, ey)) {
+      if (h > dt / 1024) {
+        h *= 0.5;  // take it in smaller steps
+        continue;
+      }
+      // Accept the best point found rather than stop the run (reported as a balance error).
+    }
+    const double step_h = h;
+    h = std::min(dt, 2 * h);
+    // Energy over the step (implicit rectangle rule, consistent with the integrator).
+    const double v_new = y[1];
+    double power = 0;
+    for (int i = 0; i < 3; ++i) {
+      const double tau = I * (ey.omega[i] - cur.omega[i]) / step_h + rho * ey.force[i];
+      power += tau * ey.omega[i];
+      sum.energy.slip_j += ey.force[i] * ey.slip[i] * step_h;
+      slip2[i] += ey.slip[i] * ey.slip[i] * step_h;
+      sum.max_slip_mm_s[i] = std::max(sum.max_slip_mm_s[i], std::abs(1e3 * ey.slip[i]));
+      sum.lost_mm += 1e3 * ey.slip[i] / 3 * step_h;
+    }
+    sum.energy.motor_j += power * step_h;
+    sum.energy.rolling_j += ey.rolling * v_new * step_h;
+    sum.energy.potential_j += m * kG * 1e-3 * (ey.st.z_mm - cur.st.z_mm);
+    sum.energy.kinetic_j += 0.5 * m * (v_new * v_new - x[1] * x[1]) +
+                            0.5 * I * (ey.omega.squaredNorm() - cur.omega.squaredNorm());
+    const double s_old = x[0];
+    x = y;
+    cur = ey;
+    t += step_h;
+    record(cur, power, v_new);
+    if (x[0] >= s_end) {
+      // The crossing time within the step.
+      double frac = (s_end - s_old) / (x[0] - s_old);
+      sum.traverse_time_s = t - dt + frac * step_h;
+      sum.completed = true;
+      break;
+    }
+  }
+  if (!sum.completed) sum.traverse_time_s = t;
+  sum.distance_mm = 1e3 * x[0] - tl.start_s_mm;
+  for (int i = 0; i < 3; ++i) sum.rms_slip_mm_s[i] = 1e3 * std::sqrt(slip2[i] / std::max(t, 1e-12));
+  // Static climbing margin of this layout along the route.
+  sum.climb_margin = std::numeric_limits<double>::infinity();
+  for (const Station& st : table.rows()) {
+    if (st.climb <= 1e-6) continue;
+    const auto& n = st.normal_n;
+    double cap;
+    switch (opt.layout) {
+      case Layout::k3ood: cap = 3 * mu_f * std::min({n[0], n[1], n[2]}); break;
+      case Layout::kCascade: {
+        int z = opt.cascade_z;
+        cap = 4 * std::min({0.5 * mu_f * n[z], mu_f * n[(z + 1) % 3], mu_f * n[(z + 2) % 3]});
+        break;
+      }
+      default: cap = mu_f * (n[0] + n[1] + n[2]);
+    }
+    double need = m * kG * st.climb + crr * (n[0] + n[1] + n[2]);
+    sum.climb_margin = std::min(sum.climb_margin, cap / need);
+  }
+  return res;
+}
+
+}  // namespace pipeclimb::dynamics

@@ -1,0 +1,57 @@
+// The load-driven simulation (MODEL.md §5): body along s, output shafts through the drive
+// layout's constraint, regularised Coulomb traction with normal forces from the suspension model,
+// gravity and rolling resistance; backward Euler with Newton (the output modes are stiff).
+// SI units inside; the results carry their units in their names.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "analysis/wall.h"
+#include "dynamics/drive.h"
+#include "network/route.h"
+#include "robot/robot.h"
+
+namespace pipeclimb::dynamics {
+
+struct SimOptions {
+  Layout layout = Layout::k3ood;
+  int cascade_z = 0;           ///< cascade: the track on the first differential's own output
+  double design_mu_deg = 0;    ///< scheduled: the orientation its speeds were computed for
+  double dt_s = 0.01;
+  double station_step_mm = 5;  ///< spacing of the suspension poses the normal forces come from
+  double time_limit_factor = 4;  ///< stop (stalled) after this many times the kinematic time
+  bool record = true;
+};
+
+struct Sample {
+  double t_s = 0, s_mm = 0, v_mm_s = 0;
+  std::array<double, 3> u_mm_s{}, g_mm_s{}, slip_mm_s{}, force_n{}, normal_n{};
+  double motor_torque_nm = 0, motor_power_w = 0;
+};
+
+struct Energy {
+  double motor_j = 0, potential_j = 0, kinetic_j = 0, slip_j = 0, rolling_j = 0;
+  double BalanceError() const;  ///< (motor - the others) / motor
+};
+
+struct SimSummary {
+  bool completed = false;       ///< reached the end of the traverse
+  double traverse_time_s = 0;   ///< time to the end (or the time limit)
+  double kinematic_time_s = 0;  ///< the no-slip 3-OOD time of kinematics::MakeTimeline
+  double distance_mm = 0;       ///< body-centre travel
+  Energy energy;
+  std::array<double, 3> rms_slip_mm_s{}, max_slip_mm_s{};
+  double lost_mm = 0;      ///< integral of the mean slip: how far the tracks ran ahead of the body
+  double climb_margin = 0;  ///< least (traction capacity of the layout) / (weight along the pipe + rolling) in climbs
+};
+
+struct SimResult {
+  std::vector<Sample> series;
+  SimSummary summary;
+};
+
+SimResult Simulate(const network::Route& route, const robot::Robot& robot,
+                   const analysis::WallModel& wall, double mu_deg, const SimOptions& options);
+
+}  // namespace pipeclimb::dynamics

@@ -1,0 +1,160 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "dynamics/simulate.h"
+#include "kinematics/paths.h"
+#include "support/test_networks.h"
+
+using namespace pipeclimb;
+using namespace pipeclimb::dynamics;
+using network::Route;
+
+namespace {
+
+Route Paper() { return Route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json"))); }
+
+SimResult Run(const Route& route, const robot::Robot& robot, double mu, Layout layout, double dt = 0.01,
+              double design_mu = 0) {
+  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+  SimOptions o;
+  o.layout = layout;
+  o.dt_s = dt;
+  o.design_mu_deg = design_mu;
+  return Simulate(route, robot, wall, mu, o);
+}
+
+robot::Robot With(const std::string& json) {
+  return robot::ReadRobot(network::JsonDoc::Parse(R"({"format": "pipeclimb-robot/1", )" + json + "}", "t.json"));
+}
+
+// Mean of a per-sample quantity over samples with s in [a, b].
+template <typename F>
+double MeanOver(const SimResult& r, double a, double b, F f) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& smp : r.series)
+    if (smp.s_mm >= a && smp.s_mm <= b) {
+      sum += f(smp);
+      ++n;
+    }
+  REQUIRE(n > 0);
+  return sum / n;
+}
+
+}  // namespace
+
+TEST_CASE("The 3-OOD's side gears reduce to its output map; equal static torques (P 1-7)", "[dynamics]") {
+  const robot::Robot& r = robot::DefaultRobot();
+  SideGearModel sg(r);
+  const double wu = r.input_rpm * 2 * M_PI / 60;
+  // Any outputs with O1 + O2 + O3 = 3 j w_u / k come from side gears meeting the ring constraints.
+  Eigen::Vector3d out(0.9, 1.4, 0);
+  out[2] = 3 * r.output_ratio_j * wu / r.reduction_k - out[0] - out[1];
+  auto w = sg.SideGears(out, wu);
+  CHECK((sg.ring * w - Eigen::Vector3d::Constant(2 * wu / r.reduction_k)).norm() < 1e-12);
+  CHECK((sg.outputs * w - out).norm() < 1e-12);
+  // (P 3): O1 = 2 j w_u / k - j (w2 + w4) / 2.
+  CHECK(out[0] == Approx(2 * r.output_ratio_j * wu / r.reduction_k - r.output_ratio_j * (w[1] + w[3]) / 2));
+  // Outputs whose sum is wrong are not reachable.
+  CHECK_THROWS(sg.SideGears(Eigen::Vector3d(1, 1, 1), wu));
+  // One internal mode: side-gear motions that move neither a ring nor an output.
+  Eigen::Matrix<double, 6, 6> A;
+  A << sg.ring, sg.outputs;
+  Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(A);
+  CHECK(lu.dimensionOfKernel() == 1);
+  // The output-level map has the same constraint.
+  DriveMap d = MakeDrive(Layout::k3ood, r);
+  CHECK((d.C * out - d.b).norm() < 1e-12);
+  CHECK(d.free.cols() == 2);
+  // Static torques with no inertia: k tau_u / (3 j) on every output (P 6).
+  Eigen::Vector3d tau = sg.StaticTorques(0.3);
+  for (int i = 0; i < 3; ++i) CHECK(tau[i] == Approx(r.reduction_k * 0.3 / (3 * r.output_ratio_j)));
+  // Power in = power out for any admissible outputs.
+  CHECK(tau.dot(out) == Approx(0.3 * wu));
+}
+
+TEST_CASE("3-OOD on the paper network: bend speeds, traverse time, slip and energy", "[dynamics]") {
+  Route route = Paper();
+  const robot::Robot& r = robot::DefaultRobot();
+  for (double mu : {0.0, 30.0, 60.0}) {
+    SimResult res = Run(route, r, mu, Layout::k3ood);
+    REQUIRE(res.summary.completed);
+    kinematics::Timeline tl = kinematics::MakeTimeline(route, r);
+    kinematics::OrientationPaths paths = kinematics::ComputePaths(route, r, tl, mu);
+    // Steady state in the middles of the elbow and the return: the no-slip ratios of MODEL §3
+    // applied to the mean track speed (the common slip), within 0.5 %.
+    for (auto [fit, s] : {std::pair{1, 879.0}, std::pair{3, 2216.0}}) {
+      for (int i = 0; i < 3; ++i) {
+        double u = MeanOver(res, s - 20, s + 20, [i](const Sample& x) { return x.u_mm_s[i]; });
+        double mean = MeanOver(res, s - 20, s + 20, [](const Sample& x) { return (x.u_mm_s[0] + x.u_mm_s[1] + x.u_mm_s[2]) / 3; });
+        double want = mean * paths.fittings[fit].tracks[i].speed_ratio;
+        INFO("mu " << mu << " route[" << fit << "] track " << i);
+        CHECK(u == Approx(want).epsilon(0.005));
+      }
+    }
+    // The difference from the kinematic time is the slip: the tracks' lead over the body.
+    double dt_slip = res.summary.lost_mm / tl.body_speed_mm_s;
+    CHECK(res.summary.traverse_time_s - tl.traverse_time_s == Approx(dt_slip).epsilon(0.02));
+    CHECK(std::abs(res.summary.energy.BalanceError()) < 0.01);
+  }
+  // With ample friction the traverse takes the kinematic 56.2 s.
+  SimResult ample = Run(route, With(R"("traction": {"friction_coefficient": 3.0})"), 30, Layout::k3ood);
+  CHECK(ample.summary.traverse_time_s == Approx(ample.summary.kinematic_time_s).epsilon(0.005));
+}
+
+TEST_CASE("Halving the step changes the summary by under 0.1 %", "[dynamics]") {
+  Route route = Paper();
+  SimResult a = Run(route, robot::DefaultRobot(), 30, Layout::k3ood, 0.01);
+  SimResult b = Run(route, robot::DefaultRobot(), 30, Layout::k3ood, 0.005);
+  CHECK(b.summary.traverse_time_s == Approx(a.summary.traverse_time_s).epsilon(0.001));
+  CHECK(b.summary.energy.motor_j == Approx(a.summary.energy.motor_j).epsilon(0.001));
+  CHECK(b.summary.energy.rolling_j == Approx(a.summary.energy.rolling_j).epsilon(0.001));
+  CHECK(b.summary.lost_mm == Approx(a.summary.lost_mm).epsilon(0.001));
+}
+
+TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing capacity", "[dynamics]") {
+  Route route = Paper();
+  SimResult c = Run(route, robot::DefaultRobot(), 0, Layout::kCascade);
+  double z = MeanOver(c, 150, 450, [](const Sample& x) { return x.slip_mm_s[0]; });
+  double xb = MeanOver(c, 150, 450, [](const Sample& x) { return x.slip_mm_s[1]; });
+  double yc = MeanOver(c, 150, 450, [](const Sample& x) { return x.slip_mm_s[2]; });
+  CHECK(z >= 1.5 * xb);
+  CHECK(z >= 1.5 * yc);
+  CHECK(std::abs(c.summary.energy.BalanceError()) < 0.01);
+  // Raise the mass until the robot stalls in a vertical pipe.
+  Route riser = pipeclimb::testing::BuildRoute(pipeclimb::testing::NetworkJson(
+      R"([{"type": "pipe", "length_mm": 400}])", R"({"id_mm": 276})"));
+  auto stall_mass = [&](Layout layout) {
+    double lo = 1, hi = 20;
+    for (int it = 0; it < 14; ++it) {
+      double m = 0.5 * (lo + hi);
+      robot::Robot r = With(R"("mass_kg": )" + std::to_string(m));
+      analysis::WallModel wall(riser, nullptr, analysis::WallMode::kAuto);
+      SimOptions o;
+      o.layout = layout;
+      o.record = false;
+      o.time_limit_factor = 3;
+      (Simulate(riser, r, wall, 0, o).summary.completed ? lo : hi) = m;
+    }
+    return lo;
+  };
+  double m3 = stall_mass(Layout::k3ood), mc = stall_mass(Layout::kCascade);
+  INFO("3-OOD stalls at " << m3 << " kg, cascade at " << mc << " kg");
+  CHECK(mc / m3 == Approx(2.0 / 3.0).epsilon(0.05));
+}
+
+TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design orientation", "[dynamics]") {
+  Route route = Paper();
+  SimResult locked = Run(route, robot::DefaultRobot(), 0, Layout::kLocked);
+  SimResult ood = Run(route, robot::DefaultRobot(), 0, Layout::k3ood);
+  // Middle of the return: A is the inner track (pushes), B and C outer (brake).
+  CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[0]; }) > 0);
+  CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[1]; }) < 0);
+  CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[2]; }) < 0);
+  CHECK(locked.summary.energy.slip_j > 20 * ood.summary.energy.slip_j);
+  CHECK(std::abs(locked.summary.energy.BalanceError()) < 0.01);
+  SimResult on = Run(route, robot::DefaultRobot(), 0, Layout::kScheduled, 0.01, 0);
+  SimResult off = Run(route, robot::DefaultRobot(), 30, Layout::kScheduled, 0.01, 0);
+  CHECK(on.summary.energy.slip_j < 2 * ood.summary.energy.slip_j);
+  CHECK(off.summary.energy.slip_j > 10 * on.summary.energy.slip_j);
+}
