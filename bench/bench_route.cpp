@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "geometry/bore.h"
+#include "dynamics/simulate.h"
 #include "kinematics/paths.h"
 #include "network/route.h"
 
@@ -82,6 +83,20 @@ void BM_PathsMuAll1000(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PathsMuAll1000)->Unit(benchmark::kMillisecond);
+
+// The paper network, 56 s of robot time, 3-OOD at mu 30 (issue 5: under 100 ms), including the
+// suspension poses the normal forces come from.
+void BM_SimulatePaper(benchmark::State& state) {
+  pipeclimb::network::Route route(pipeclimb::network::LoadNetwork(PIPECLIMB_SOURCE_DIR "/networks/mpc3-paper.json"));
+  pipeclimb::analysis::WallModel wall(route, nullptr, pipeclimb::analysis::WallMode::kAuto);
+  pipeclimb::dynamics::SimOptions o;
+  o.layout = static_cast<pipeclimb::dynamics::Layout>(state.range(0));
+  for (auto _ : state) {
+    auto r = pipeclimb::dynamics::Simulate(route, pipeclimb::robot::DefaultRobot(), wall, 30, o);
+    benchmark::DoNotOptimize(r.summary.traverse_time_s);
+  }
+}
+BENCHMARK(BM_SimulatePaper)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

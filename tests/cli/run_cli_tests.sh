@@ -335,6 +335,39 @@ run envelope "$NET" --mu 0 --step-mm 50
 if [ "$RC" -eq 0 ] && grep -q '^ *route' "$OUT"; then ok envelope_table; else fail envelope_table "rc $RC"; fi
 
 # ---------------------------------------------------------------------------------------------
+# 4d. simulate (issue 5).
+# ---------------------------------------------------------------------------------------------
+d=$(fresh_dir "simulate")
+run simulate "$NET" --mu 30 --json --csv "$d/series.csv"
+if [ "$RC" -ne 0 ]; then fail simulate_json_and_csv "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+else
+  why=$(python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))["summary"]
+errs = []
+for k in ("traverse_time_s", "energy", "tracks", "climb_margin"):
+    if k not in d: errs.append("no " + k)
+for k in ("motor_J", "potential_J", "kinetic_J", "slip_J", "rolling_J", "balance_error"):
+    if k not in d["energy"]: errs.append("no energy." + k)
+if abs(d["energy"]["balance_error"]) > 0.01: errs.append("balance %r" % d["energy"]["balance_error"])
+if [t["id"] for t in d["tracks"]] != ["A", "B", "C"]: errs.append("tracks")
+if abs(d["traverse_time_s"] - 56.2) > 0.5: errs.append("time %r" % d["traverse_time_s"])
+print("; ".join(errs))
+' "$OUT" 2>&1)
+  hdr=$(head -1 "$d/series.csv")
+  case "$hdr" in t_s,s_mm,v_mm_s,u_A_mm_s,g_A_mm_s,slip_A_mm_s,F_A_n,N_A_n*motor_torque_nm,motor_power_w) ;; *) why="$why; csv header: $hdr" ;; esac
+  if [ -z "$why" ]; then ok simulate_json_and_csv; else fail simulate_json_and_csv "$why"; fi
+fi
+run simulate "$NET" --mu 0 --compare
+if [ "$RC" -eq 0 ] && grep -q '3ood.*cascade.*locked.*scheduled' "$OUT"; then ok simulate_compare; else fail simulate_compare "rc $RC"; fi
+run simulate "$NET" --drive turbo
+expect_err simulate_bad_drive 2 '--drive'
+run simulate "$NET" --dt-ms 0
+expect_err simulate_bad_step 2 '--dt-ms'
+run simulate tests/bad/nps_11.json
+expect_err simulate_bad_network 2 'tests/bad/nps_11\.json:4:20: pipe\.nps'
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)
