@@ -22,6 +22,7 @@ struct SimulateOptions {
   std::string csv;
   bool json = false;
   bool compare = false;
+  std::string motor = "speed";
   WallOptions wall;
 };
 
@@ -31,12 +32,12 @@ std::string SeriesCsv(const dynamics::SimResult& r) {
   os << "t_s,s_mm,v_mm_s";
   for (char id : {'A', 'B', 'C'})
     os << ",u_" << id << "_mm_s,g_" << id << "_mm_s,slip_" << id << "_mm_s,F_" << id << "_n,N_" << id << "_n";
-  os << ",motor_torque_nm,motor_power_w\n";
+  os << ",motor_torque_nm,motor_power_w,motor_rpm\n";
   for (const auto& s : r.series) {
     os << s.t_s << "," << s.s_mm << "," << s.v_mm_s;
     for (int i = 0; i < 3; ++i)
       os << "," << s.u_mm_s[i] << "," << s.g_mm_s[i] << "," << s.slip_mm_s[i] << "," << s.force_n[i] << "," << s.normal_n[i];
-    os << "," << s.motor_torque_nm << "," << s.motor_power_w << "\n";
+    os << "," << s.motor_torque_nm << "," << s.motor_power_w << "," << s.motor_rpm << "\n";
   }
   return os.str();
 }
@@ -84,6 +85,9 @@ int RunSimulate(const SimulateOptions& opt) {
     so.design_mu_deg = opt.design_mu_deg;
     so.dt_s = 1e-3 * opt.dt_ms;
     so.record = !opt.csv.empty();
+    so.dc_motor = opt.motor == "dc" && l != dynamics::Layout::kScheduled;
+    if (opt.motor == "dc" && !opt.compare && l == dynamics::Layout::kScheduled)
+      throw InputError("command line", {}, "--motor", "dc is not for the scheduled drive (three speed-controlled motors)");
     results.push_back(dynamics::Simulate(ar.route, robot, *ar.wall, opt.mu_deg, so));
   }
   if (!opt.csv.empty()) WriteFileAtomic(opt.csv, SeriesCsv(results.front()));
@@ -152,6 +156,8 @@ void SetupSimulate(CLI::App& app, Runner* run) {
   sub->add_option("--dt-ms", opt->dt_ms, "Integrator step, ms (default 10)")->check(CLI::Range(0.01, 1000.0));
   sub->add_option("--csv", opt->csv, "Write the time series to this CSV file");
   sub->add_flag("--json", opt->json, "JSON summary");
+  sub->add_option("--motor", opt->motor, "Motor: speed (a speed source at the robot's input_rpm, default) or dc (the robot's DC motor line; the scheduled drive keeps its speed-controlled motors)")
+      ->check(CLI::IsMember({"speed", "dc"}));
   sub->add_flag("--compare", opt->compare, "Run 3ood, cascade, locked and scheduled side by side");
   AddWallOptions(sub, &opt->wall);
   sub->callback([opt, run] { *run = [opt] { return RunSimulate(*opt); }; });

@@ -97,13 +97,28 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   const double crr = robot.rolling_resistance_coefficient;
   const double w_out = robot.OutputRadPerS();  // nominal output speed
 
+  if (opt.dc_motor && opt.layout == Layout::kScheduled)
+    throw std::invalid_argument("the scheduled drive has three speed-controlled motors: no DC motor line");
   DriveMap drive = MakeDrive(opt.layout, robot, opt.cascade_z, Eigen::Vector3d::Constant(w_out));
-  const bool prescribed = drive.free.cols() == 0;
-  const int nq = static_cast<int>(drive.free.cols());
+  const double wu_nom = robot.input_rpm * 2 * M_PI / 60.0;
   const Eigen::Vector3d omega_p = drive.Particular();
-  const Eigen::MatrixXd Fr = drive.free;
+  // Generalised speeds z: the free output motions (null space of C), and with a DC motor also the
+  // input speed itself: omega = E z (+ omega_p for a speed source).
+  Eigen::MatrixXd E = drive.free;
+  if (opt.dc_motor) {
+    E.conservativeResize(3, drive.free.cols() + 1);
+    E.rightCols(drive.free.cols()) = drive.free;
+    E.col(0) = omega_p / wu_nom;  // outputs per unit input speed
+  }
+  const Eigen::MatrixXd Fr = E;
+  const int nq = static_cast<int>(E.cols());
+  const bool prescribed = nq == 0;
+  Eigen::MatrixXd M = I * E.transpose() * E;
+  if (opt.dc_motor) M(0, 0) += robot.motor_inertia_kg_m2;
   Eigen::MatrixXd Mq_inv;
-  if (nq > 0) Mq_inv = (I * Fr.transpose() * Fr).inverse();
+  if (nq > 0) Mq_inv = M.inverse();
+  const double wnl = robot.motor_no_load_rpm * 2 * M_PI / 60.0;
+  auto motor_torque = [&](double wu) { return robot.motor_stall_torque_nm * (1 - wu / wnl); };
 
   // State x = [s (m), v (m/s), q (free output coordinates)].
   const int nx = 2 + nq;
@@ -111,6 +126,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     if (opt.layout == Layout::kScheduled)
       return w_out * Eigen::Vector3d(st.w_design[0], st.w_design[1], st.w_design[2]);
     if (prescribed) return omega_p;
+    if (opt.dc_motor) return Fr * x.tail(nq);
     return omega_p + Fr * x.tail(nq);
   };
   struct Eval {
@@ -136,7 +152,11 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     e.f.resize(nx);
     e.f[0] = v;
     e.f[1] = (push - m * kG * e.st.climb - e.rolling) / m;
-    if (nq > 0) e.f.tail(nq) = Mq_inv * (Fr.transpose() * (-rho * e.force));
+    if (nq > 0) {
+      Eigen::VectorXd Q = Fr.transpose() * (-rho * e.force);
+      if (opt.dc_motor) Q[0] += motor_torque(x[2]);
+      e.f.tail(nq) = Mq_inv * Q;
+    }
     return e;
   };
 
@@ -146,7 +166,11 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   Eigen::VectorXd x = Eigen::VectorXd::Zero(nx);
   x[0] = 1e-3 * tl.start_s_mm;
   // Outputs at the nominal speed (the motor already running), body at rest.
-  if (nq > 0) x.tail(nq) = Fr.transpose() * (Eigen::Vector3d::Constant(w_out) - omega_p);
+  if (opt.dc_motor) {
+    x[2] = wu_nom;  // motor at the nominal speed, free modes at rest
+  } else if (nq > 0) {
+    x.tail(nq) = Fr.completeOrthogonalDecomposition().solve(Eigen::Vector3d::Constant(w_out) - omega_p);
+  }
   const double s_end = 1e-3 * tl.end_s_mm;
   const double t_max = opt.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
   const double dt = opt.dt_s;
@@ -167,8 +191,9 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       smp.normal_n[i] = e.st.normal_n[i];
     }
     smp.motor_power_w = power;
-    const double wu = robot.input_rpm * 2 * M_PI / 60.0;
+    const double wu = opt.dc_motor ? x[2] : wu_nom;
     smp.motor_torque_nm = power / wu;
+    smp.motor_rpm = wu * 60 / (2 * M_PI);
     res.series.push_back(smp);
   };
   record(cur, 0, x[1]);
@@ -236,9 +261,10 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     // Energy over the step (implicit rectangle rule, consistent with the integrator).
     const double v_new = y[1];
     double power = 0;
+    if (opt.dc_motor) power = motor_torque(y[2]) * y[2];
     for (int i = 0; i < 3; ++i) {
       const double tau = I * (ey.omega[i] - cur.omega[i]) / step_h + rho * ey.force[i];
-      power += tau * ey.omega[i];
+      if (!opt.dc_motor) power += tau * ey.omega[i];
       sum.energy.slip_j += ey.force[i] * ey.slip[i] * step_h;
       slip2[i] += ey.slip[i] * ey.slip[i] * step_h;
       sum.max_slip_mm_s[i] = std::max(sum.max_slip_mm_s[i], std::abs(1e3 * ey.slip[i]));
@@ -249,6 +275,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     sum.energy.potential_j += m * kG * 1e-3 * (ey.st.z_mm - cur.st.z_mm);
     sum.energy.kinetic_j += 0.5 * m * (v_new * v_new - x[1] * x[1]) +
                             0.5 * I * (ey.omega.squaredNorm() - cur.omega.squaredNorm());
+    if (opt.dc_motor)
+      sum.energy.kinetic_j += 0.5 * robot.motor_inertia_kg_m2 * (y[2] * y[2] - x[2] * x[2]);
     const double s_old = x[0];
     x = y;
     cur = ey;

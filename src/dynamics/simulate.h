@@ -22,12 +22,15 @@ struct SimOptions {
   double station_step_mm = 5;  ///< spacing of the suspension poses the normal forces come from
   double time_limit_factor = 4;  ///< stop (stalled) after this many times the kinematic time
   bool record = true;
+  /// The motor: a speed source at the robot's input_rpm (default), or the DC motor line
+  /// tau = stall (1 - omega / no_load) with the motor's inertia (not for `scheduled`).
+  bool dc_motor = false;
 };
 
 struct Sample {
   double t_s = 0, s_mm = 0, v_mm_s = 0;
   std::array<double, 3> u_mm_s{}, g_mm_s{}, slip_mm_s{}, force_n{}, normal_n{};
-  double motor_torque_nm = 0, motor_power_w = 0;
+  double motor_torque_nm = 0, motor_power_w = 0, motor_rpm = 0;
 };
 
 struct Energy {

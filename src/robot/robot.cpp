@@ -48,6 +48,13 @@ const Field kFields[] = {
      "assumed: 0.02 of the normal force, a rubber track"},
     {"inertia.output_inertia_kg_m2", &Robot::output_inertia_kg_m2, 0, 10,
      "assumed: output shaft, bevel gears, sprocket and track of one module, 2e-5 kg m^2"},
+    {"motor.stall_torque_nm", &Robot::motor_stall_torque_nm, 0, 1000,
+     "assumed: a geared DC motor with 1.5 N m stall torque at U (about 12x the 0.13 N m the paper "
+     "robot needs to climb)"},
+    {"motor.no_load_rpm", &Robot::motor_no_load_rpm, 0, 100000,
+     "assumed: 130 rpm no-load, so the motor runs near the paper's 120 rpm in a climb"},
+    {"motor.inertia_kg_m2", &Robot::motor_inertia_kg_m2, 0, 10,
+     "assumed: rotor, worm and ring gears at the input, 1e-5 kg m^2"},
     {"checks.clearance_margin_mm", &Robot::clearance_margin_mm, -1e-300, 1000,
      "assumed: 5 mm between chassis and wall"},
     {"checks.traction_safety_factor", &Robot::traction_safety_factor, 0, 100,
@@ -84,6 +91,9 @@ Robot MakeDefault() {
   r.creep_speed_mm_s = 2.0;
   r.rolling_resistance_coefficient = 0.02;
   r.output_inertia_kg_m2 = 2e-5;
+  r.motor_stall_torque_nm = 1.5;
+  r.motor_no_load_rpm = 130;
+  r.motor_inertia_kg_m2 = 1e-5;
   r.clearance_margin_mm = 5;
   r.traction_safety_factor = 1.5;
   for (const Field& f : kFields) r.sources[f.key] = f.source;
@@ -112,7 +122,7 @@ Robot ReadRobot(const network::JsonDoc& doc) {
   const std::string from = "file: " + doc.file();
   rd.Object("", "a pipeclimb-robot/1 object");
   rd.AllowOnly("", {"format", "name", "drive", "geometry", "mass_kg", "suspension", "traction",
-                    "inertia", "checks", "sources"},
+                    "inertia", "motor", "checks", "sources"},
                "a pipeclimb-robot/1 file");
   rd.Require("", "format", "a robot file (\"pipeclimb-robot/1\")");
   if (rd.String("/format") != "pipeclimb-robot/1")
@@ -126,6 +136,7 @@ Robot ReadRobot(const network::JsonDoc& doc) {
       {"suspension", {"spring_rate_n_per_mm"}},
       {"traction", {"friction_coefficient", "creep_speed_mm_s", "rolling_resistance_coefficient"}},
       {"inertia", {"output_inertia_kg_m2"}},
+      {"motor", {"stall_torque_nm", "no_load_rpm", "inertia_kg_m2"}},
       {"checks", {"clearance_margin_mm", "traction_safety_factor"}}};
   for (const auto& [sec, keys] : sections) {
     if (!rd.Has("", sec)) continue;

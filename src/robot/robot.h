@@ -39,6 +39,10 @@ struct Robot {
   double creep_speed_mm_s = 0;      ///< v_c of the regularised Coulomb law (MODEL.md §5)
   double rolling_resistance_coefficient = 0;  ///< rolling resistance / normal force
   double output_inertia_kg_m2 = 0;  ///< each output shaft with its sprocket and track
+  // The DC motor line (assumed), used by `simulate --motor dc`.
+  double motor_stall_torque_nm = 0;  ///< at the input U
+  double motor_no_load_rpm = 0;
+  double motor_inertia_kg_m2 = 0;    ///< rotor, worm and the ring gears, at the input U
   // Check thresholds (assumed).
   double clearance_margin_mm = 0;
   double traction_safety_factor = 0;

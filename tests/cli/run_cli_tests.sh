@@ -355,7 +355,7 @@ if abs(d["traverse_time_s"] - 56.2) > 0.5: errs.append("time %r" % d["traverse_t
 print("; ".join(errs))
 ' "$OUT" 2>&1)
   hdr=$(head -1 "$d/series.csv")
-  case "$hdr" in t_s,s_mm,v_mm_s,u_A_mm_s,g_A_mm_s,slip_A_mm_s,F_A_n,N_A_n*motor_torque_nm,motor_power_w) ;; *) why="$why; csv header: $hdr" ;; esac
+  case "$hdr" in t_s,s_mm,v_mm_s,u_A_mm_s,g_A_mm_s,slip_A_mm_s,F_A_n,N_A_n*motor_torque_nm,motor_power_w,motor_rpm) ;; *) why="$why; csv header: $hdr" ;; esac
   if [ -z "$why" ]; then ok simulate_json_and_csv; else fail simulate_json_and_csv "$why"; fi
 fi
 run simulate "$NET" --mu 0 --compare

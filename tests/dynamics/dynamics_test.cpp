@@ -158,3 +158,27 @@ TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design o
   CHECK(on.summary.energy.slip_j < 2 * ood.summary.energy.slip_j);
   CHECK(off.summary.energy.slip_j > 10 * on.summary.energy.slip_j);
 }
+
+TEST_CASE("DC motor line: slows under load, energy closes", "[dynamics]") {
+  Route route = Paper();
+  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+  SimOptions o;
+  o.dc_motor = true;
+  for (Layout l : {Layout::k3ood, Layout::kCascade, Layout::kLocked}) {
+    o.layout = l;
+    SimResult r = Simulate(route, robot::DefaultRobot(), wall, 30, o);
+    REQUIRE(r.summary.completed);
+    CHECK(std::abs(r.summary.energy.BalanceError()) < 0.01);
+    // The motor line: in the vertical climb it runs slower than in the last horizontal run.
+    double climb = MeanOver(r, 200, 450, [](const Sample& x) { return x.motor_rpm; });
+    double flat = MeanOver(r, 1250, 1500, [](const Sample& x) { return x.motor_rpm; });
+    const auto& rb = robot::DefaultRobot();
+    CHECK(climb < flat);
+    CHECK(flat < rb.motor_no_load_rpm);
+    // tau = stall (1 - w / no_load): the torque it delivers in the climb matches its speed.
+    double torque = MeanOver(r, 200, 450, [](const Sample& x) { return x.motor_torque_nm; });
+    CHECK(torque == Approx(rb.motor_stall_torque_nm * (1 - climb / rb.motor_no_load_rpm)).epsilon(0.02));
+  }
+  o.layout = Layout::kScheduled;
+  CHECK_THROWS_AS(Simulate(route, robot::DefaultRobot(), wall, 30, o), std::invalid_argument);
+}
