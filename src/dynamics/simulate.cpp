@@ -165,7 +165,10 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   sum.kinematic_time_s = tl.traverse_time_s;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(nx);
   x[0] = 1e-3 * tl.start_s_mm;
-  // Outputs at the nominal speed (the motor already running), body at rest.
+  // A running start: outputs at the nominal speed and the body moving at the no-slip speed, as
+  // when the robot enters the route from the pipe before it (a start from rest would add a
+  // launch transient to every slip figure).
+  x[1] = rho * w_out;
   if (opt.dc_motor) {
     x[2] = wu_nom;  // motor at the nominal speed, free modes at rest
   } else if (nq > 0) {

@@ -110,6 +110,11 @@ TEST_CASE("Halving the step changes the summary by under 0.1 %", "[dynamics]") {
   CHECK(b.summary.energy.motor_j == Approx(a.summary.energy.motor_j).epsilon(0.001));
   CHECK(b.summary.energy.rolling_j == Approx(a.summary.energy.rolling_j).epsilon(0.001));
   CHECK(b.summary.lost_mm == Approx(a.summary.lost_mm).epsilon(0.001));
+  CHECK(b.summary.energy.slip_j == Approx(a.summary.energy.slip_j).epsilon(0.001));
+  for (int i = 0; i < 3; ++i) {
+    CHECK(b.summary.rms_slip_mm_s[i] == Approx(a.summary.rms_slip_mm_s[i]).epsilon(0.001));
+    CHECK(b.summary.max_slip_mm_s[i] == Approx(a.summary.max_slip_mm_s[i]).epsilon(0.001));
+  }
 }
 
 TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing capacity", "[dynamics]") {
