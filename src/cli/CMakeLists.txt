@@ -1,6 +1,6 @@
-add_library(pc_cli STATIC common.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp analysis_common.cpp simulate.cpp)
+add_library(pc_cli STATIC common.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp analysis_common.cpp simulate.cpp render_cmd.cpp)
 target_include_directories(pc_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pc_cli PUBLIC pc_dynamics pc_analysis pc_kinematics pc_robot pc_geometry pc_network CLI11::CLI11)
+target_link_libraries(pc_cli PUBLIC pc_render pc_dynamics pc_analysis pc_kinematics pc_robot pc_geometry pc_network CLI11::CLI11)
 add_executable(pipeclimb main.cpp)
 target_compile_definitions(pipeclimb PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pipeclimb PRIVATE pc_cli)

@@ -16,5 +16,6 @@ void SetupRobot(CLI::App& app, Runner* run);
 void SetupCheck(CLI::App& app, Runner* run);
 void SetupEnvelope(CLI::App& app, Runner* run);
 void SetupSimulate(CLI::App& app, Runner* run);
+void SetupRender(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

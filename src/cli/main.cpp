@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   SetupEnvelope(app, &run);
   SetupCheck(app, &run);
   SetupSimulate(app, &run);
+  SetupRender(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,89 @@
+// `pipeclimb render NET --mu DEG [--frames N] [--size WxH] --out DIR [--what LIST]`: the
+// overview picture, frames of the traverse, its video and the charts.
+#include <chrono>
+#include <iostream>
+#include <sstream>
+
+#include "cli/analysis_common.h"
+#include "cli/commands.h"
+#include "render/render.h"
+
+namespace pipeclimb::cli {
+namespace {
+
+struct RenderCmdOptions {
+  std::string network;
+  std::string robot;
+  double mu_deg = 30;
+  int frames = 24;
+  std::string size = "1280x720";
+  std::string out;
+  std::string what = "overview,frames,video,charts";
+  WallOptions wall;
+};
+
+int RunRender(const RenderCmdOptions& opt) {
+  render::RenderOptions ro;
+  ro.mu_deg = opt.mu_deg;
+  ro.frames = opt.frames;
+  {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream is(opt.size);
+    if (!(is >> w >> x >> h) || x != 'x' || !is.eof() || w < 64 || h < 64 || w > 7680 || h > 4320)
+      throw InputError("command line", {}, "--size", "\"" + opt.size + "\" is not a frame size (allowed: WxH, 64x64 to 7680x4320, e.g. 1280x720)");
+    ro.width = w;
+    ro.height = h;
+  }
+  ro.overview = ro.frame_images = ro.video = ro.charts = false;
+  std::stringstream ws(opt.what);
+  std::string item;
+  while (std::getline(ws, item, ',')) {
+    if (item == "overview") ro.overview = true;
+    else if (item == "frames") ro.frame_images = true;
+    else if (item == "video") ro.video = true;
+    else if (item == "charts") ro.charts = true;
+    else throw InputError("command line", {}, "--what", "\"" + item + "\" is not allowed (allowed: overview, frames, video, charts)");
+  }
+  ro.out_dir = opt.out;
+  robot::Robot robot = LoadRobotOption(opt.robot);
+  AnalysedRoute ar(opt.network, opt.wall);
+  CheckRouteFitsRobot(ar.route, robot);
+  // The pictures need the bore mesh whatever the wall mode.
+  std::unique_ptr<geometry::Bore> own;
+  const geometry::Bore* bore = ar.bore.get();
+  if (!bore) {
+    own = std::make_unique<geometry::Bore>(ar.route, geometry::MeshOptions{opt.wall.tolerance_mm});
+    bore = own.get();
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  render::RenderOutputs res;
+  try {
+    res = render::RenderNetwork(ar.route, robot, *ar.wall, *bore, ro);
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const auto& f : res.files) std::cout << opt.out << "/" << f << "\n";
+  std::cerr << "pipeclimb: rendered " << res.files.size() << " files in " << Fixed(secs, 2) << " s ("
+            << Fixed(1e3 * res.frame_seconds, 1) << " ms per frame at " << ro.width << "x" << ro.height << ")\n";
+  return kOk;
+}
+
+}  // namespace
+
+void SetupRender(CLI::App& app, Runner* run) {
+  auto opt = std::make_shared<RenderCmdOptions>();
+  CLI::App* sub = app.add_subcommand("render", "3-D overview, frames and a video of the traverse (OSMesa, offscreen), and charts (OpenCV)");
+  sub->add_option("network", opt->network, "Network file")->required();
+  sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
+  sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 30)")->check(CLI::Range(-360.0, 360.0));
+  sub->add_option("--frames", opt->frames, "Frames of the traverse (default 24)")->check(CLI::Range(1, 10000));
+  sub->add_option("--size", opt->size, "Frame size WxH (default 1280x720)");
+  sub->add_option("--out", opt->out, "Output folder")->required();
+  sub->add_option("--what", opt->what, "Subset: overview,frames,video,charts (default all)");
+  AddWallOptions(sub, &opt->wall);
+  sub->callback([opt, run] { *run = [opt] { return RunRender(*opt); }; });
+}
+
+}  // namespace pipeclimb::cli

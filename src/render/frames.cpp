@@ -1,0 +1,466 @@
+// OSMesa frames and the traverse video. Fixed-function OpenGL into a CPU buffer (link OSMesa
+// only, never libGL: frames would come out black).
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/freetype.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis/envelope.h"
+#include "dynamics/simulate.h"
+#include "kinematics/paths.h"
+#include "render/chart.h"
+#include "render/render.h"
+
+namespace pipeclimb::render {
+namespace {
+
+using network::Vec3;
+
+struct Mesh3 {
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> f;
+  std::array<float, 4> rgba{0.7f, 0.7f, 0.7f, 1};
+  bool cutaway = false;  ///< draw only faces turned away from the camera (see inside a tube)
+};
+
+struct Camera {
+  Vec3 eye, target, up;
+  double fov_deg = 40;
+};
+
+void AddBox(Mesh3& m, const Vec3& c, const Vec3& ax, const Vec3& ay, const Vec3& az) {
+  // A box centred at c with half-axes ax, ay, az; outward faces.
+  int base = static_cast<int>(m.v.size());
+  for (int i = 0; i < 8; ++i)
+    m.v.push_back(c + ((i & 1) ? ax : -ax) + ((i & 2) ? ay : -ay) + ((i & 4) ? az : -az));
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : q) {
+    m.f.push_back({base + f[0], base + f[1], base + f[2]});
+    m.f.push_back({base + f[0], base + f[2], base + f[3]});
+  }
+}
+
+class Gl {
+ public:
+  Gl(int w, int h) : w_(w), h_(h), buf_(static_cast<size_t>(w) * h * 4) {
+    ctx_ = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (!ctx_) throw std::runtime_error("OSMesa: cannot create a context");
+    if (!OSMesaMakeCurrent(ctx_, buf_.data(), GL_UNSIGNED_BYTE, w, h))
+      throw std::runtime_error("OSMesa: cannot make the context current");
+  }
+  ~Gl() { OSMesaDestroyContext(ctx_); }
+
+  // Draws the meshes; returns a BGR image and the matrices for projecting labels.
+  cv::Mat Render(const std::vector<Mesh3>& meshes, const Camera& cam) {
+    glViewport(0, 0, w_, h_);
+    glClearColor(1, 1, 1, 1);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glMatrixMode(GL_PROJECTION);
+    glLoadIdentity();
+    const double dist = (cam.eye - cam.target).norm();
+    near_ = std::max(1.0, 0.02 * dist);
+    far_ = 50 * dist + 1e4;
+    const double top = near_ * std::tan(0.5 * cam.fov_deg * M_PI / 180), right = top * w_ / h_;
+    glFrustum(-right, right, -top, top, near_, far_);
+    proj_ << near_ / right, 0, 0, 0, 0, near_ / top, 0, 0, 0, 0, -(far_ + near_) / (far_ - near_),
+        -2 * far_ * near_ / (far_ - near_), 0, 0, -1, 0;
+    // Look-at.
+    Vec3 f = (cam.target - cam.eye).normalized();
+    Vec3 s = f.cross(cam.up).normalized();
+    Vec3 u = s.cross(f);
+    view_.setIdentity();
+    view_.block<1, 3>(0, 0) = s.transpose();
+    view_.block<1, 3>(1, 0) = u.transpose();
+    view_.block<1, 3>(2, 0) = -f.transpose();
+    view_(0, 3) = -s.dot(cam.eye);
+    view_(1, 3) = -u.dot(cam.eye);
+    view_(2, 3) = f.dot(cam.eye);
+    glMatrixMode(GL_MODELVIEW);
+    Eigen::Matrix4d vt = view_;  // column-major as OpenGL wants
+    glLoadMatrixd(vt.data());
+    // Light from over the viewer's shoulder (in eye space, set after the view matrix).
+    glEnable(GL_LIGHTING);
+    glEnable(GL_LIGHT0);
+    glEnable(GL_NORMALIZE);
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);
+    GLfloat amb[] = {0.35f, 0.35f, 0.35f, 1}, dif[] = {0.75f, 0.75f, 0.75f, 1};
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, amb);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    // Eye space: the viewer looks down -z; light from above-right behind the viewer.
+    GLfloat pos[] = {0.4f, 0.6f, 1.0f, 0};
+    glPushMatrix();
+    glLoadIdentity();
+    glLightfv(GL_LIGHT0, GL_POSITION, pos);
+    glPopMatrix();
+    glEnable(GL_COLOR_MATERIAL);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    for (const Mesh3& m : meshes) {
+      if (m.cutaway) {
+        glEnable(GL_CULL_FACE);
+        glCullFace(GL_FRONT);
+      } else {
+        glDisable(GL_CULL_FACE);
+      }
+      glColor4fv(m.rgba.data());
+      glBegin(GL_TRIANGLES);
+      for (const auto& t : m.f) {
+        const Vec3 &a = m.v[t[0]], &b = m.v[t[1]], &c = m.v[t[2]];
+        Vec3 n = (b - a).cross(c - a);
+        if (n.norm() < 1e-30) continue;
+        glNormal3d(n.x(), n.y(), n.z());
+        glVertex3d(a.x(), a.y(), a.z());
+        glVertex3d(b.x(), b.y(), b.z());
+        glVertex3d(c.x(), c.y(), c.z());
+      }
+      glEnd();
+    }
+    glFinish();
+    cv::Mat rgba(h_, w_, CV_8UC4, buf_.data());
+    cv::Mat bgr, flipped;
+    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+    cv::flip(bgr, flipped, 0);  // OpenGL rows run bottom-up
+    return flipped;
+  }
+
+  // Pixel position of a world point in the last frame (x right, y down).
+  cv::Point Project(const Vec3& p) const {
+    Eigen::Vector4d c = proj_ * view_ * Eigen::Vector4d(p.x(), p.y(), p.z(), 1);
+    if (c.w() <= 0) return {-1, -1};
+    return {static_cast<int>((c.x() / c.w() * 0.5 + 0.5) * w_), static_cast<int>((0.5 - c.y() / c.w() * 0.5) * h_)};
+  }
+
+ private:
+  int w_, h_;
+  std::vector<unsigned char> buf_;
+  OSMesaContext ctx_;
+  Eigen::Matrix4d proj_, view_;
+  double near_ = 1, far_ = 1e5;
+};
+
+Mesh3 BoreMesh(const geometry::Bore& bore, bool cutaway) {
+  const geometry::TriangleMesh& t = bore.RouteMesh();
+  Mesh3 m;
+  m.v = t.vertices;
+  for (size_t i = 0; i < t.faces.size(); ++i)
+    if (!t.face_port[i]) m.f.push_back(t.faces[i]);
+  m.rgba = {0.78f, 0.80f, 0.84f, 1};
+  m.cutaway = cutaway;
+  return m;
+}
+
+// The robot at a pose: chassis nonagon prism, three modules in their track colours placed by the
+// suspension model.
+std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& robot,
+                               const analysis::PoseState& st, double mu) {
+  std::vector<Mesh3> out;
+  network::Pose pose = route.At(st.s);
+  const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
+  const Vec3 t = pose.f.t;
+  Mesh3 chassis;
+  chassis.rgba = {0.35f, 0.35f, 0.38f, 1};
+  const int n = robot.chassis_sides;
+  const double R = robot.chassis_circumradius_mm, L = 0.5 * robot.chassis_length_mm;
+  for (int k = 0; k < n; ++k) {
+    double a = (mu + 60 + 360.0 * k / n) * M_PI / 180;
+    Vec3 r = R * (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2);
+    chassis.v.push_back(c - L * t + r);
+    chassis.v.push_back(c + L * t + r);
+  }
+  chassis.v.push_back(c - L * t);
+  chassis.v.push_back(c + L * t);
+  const int cb = 2 * n, cf = 2 * n + 1;
+  for (int k = 0; k < n; ++k) {
+    int k1 = (k + 1) % n;
+    chassis.f.push_back({2 * k, 2 * k1, 2 * k1 + 1});
+    chassis.f.push_back({2 * k, 2 * k1 + 1, 2 * k + 1});
+    chassis.f.push_back({cb, 2 * k1, 2 * k});
+    chassis.f.push_back({cf, 2 * k + 1, 2 * k1 + 1});
+  }
+  out.push_back(chassis);
+  auto u = kinematics::ModuleDirections(pose.f, mu);
+  const double xf = robot.linkage_offsets_mm[1], xr = robot.linkage_offsets_mm[0];
+  const double half = 0.5 * robot.module_length_mm;
+  for (int i = 0; i < 3; ++i) {
+    const auto& m = st.modules[i];
+    // Track surface radius at the module's ends (the bar is linear between the linkages).
+    auto rho = [&](double x) {
+      double cx = m.c_rear + (m.c_front - m.c_rear) * (x - xr) / (xf - xr);
+      return robot.free_radius_mm - cx;
+    };
+    Mesh3 mod;
+    auto rgb = TrackColor(i);
+    mod.rgba = {rgb[0] / 255.f, rgb[1] / 255.f, rgb[2] / 255.f, 1};
+    const Vec3 side = t.cross(u[i]).normalized();
+    const double depth = 22, width = 24;
+    // A box bent to follow the bar: build it from its two end sections.
+    Vec3 p_rear = c - half * t + (rho(-half) - 0.5 * depth) * u[i];
+    Vec3 p_front = c + half * t + (rho(half) - 0.5 * depth) * u[i];
+    Vec3 mid = 0.5 * (p_rear + p_front);
+    Vec3 along = 0.5 * (p_front - p_rear);
+    AddBox(mod, mid, along, width * side, 0.5 * depth * u[i]);
+    // The link to the chassis.
+    AddBox(mod, c + 0.5 * (R + rho(0) - depth) * u[i], 8 * t, 8 * side, 0.5 * (rho(0) - depth - R) * u[i]);
+    out.push_back(mod);
+  }
+  return out;
+}
+
+Vec3 ViewDirection(const Vec3& t) {
+  Vec3 v0 = Vec3(1.0, -1.6, 0.9).normalized();
+  Vec3 v = v0 - v0.dot(t) * t;
+  if (v.norm() < 1e-3) v = Vec3::UnitY() - Vec3::UnitY().dot(t) * t;
+  return (v.normalized() + 0.25 * t).normalized();
+}
+
+std::string Num(int i) {
+  std::ostringstream os;
+  os.width(3);
+  os.fill('0');
+  os << i;
+  return os.str();
+}
+
+void WritePng(const cv::Mat& img, const std::filesystem::path& path) {
+  if (!cv::imwrite(path.string(), img)) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+namespace {
+// Hue in degrees, saturation and value in [0, 1] of an 8-bit RGB colour.
+cv::Vec3f Hsv(int r, int g, int b) {
+  float R = r / 255.f, G = g / 255.f, B = b / 255.f;
+  float mx = std::max({R, G, B}), mn = std::min({R, G, B}), d = mx - mn;
+  float h = 0;
+  if (d > 1e-6f) {
+    if (mx == R) h = 60 * std::fmod((G - B) / d, 6.f);
+    else if (mx == G) h = 60 * ((B - R) / d + 2);
+    else h = 60 * ((R - G) / d + 4);
+  }
+  if (h < 0) h += 360;
+  return {h, mx > 0 ? d / mx : 0, mx};
+}
+}  // namespace
+
+ImageStats ReadImageStats(const std::string& path, const std::vector<std::array<uint8_t, 3>>& colors, int tol) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  if (img.empty()) throw std::runtime_error("cannot read the image " + path);
+  ImageStats st;
+  st.width = img.cols;
+  st.height = img.rows;
+  st.color_pixels.assign(colors.size(), 0);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (p[0] < 245 || p[1] < 245 || p[2] < 245) ++st.non_white;
+      int mx = std::max({p[0], p[1], p[2]}), mn = std::min({p[0], p[1], p[2]});
+      if (mx - mn < 18 && mx < 240 && mx > 40) ++st.grey;
+      // Colour by hue and saturation, so shaded faces of a module still count as its colour.
+      const cv::Vec3f hsv = Hsv(p[2], p[1], p[0]);
+      for (size_t c = 0; c < colors.size(); ++c) {
+        const cv::Vec3f want = Hsv(colors[c][0], colors[c][1], colors[c][2]);
+        float dh = std::abs(hsv[0] - want[0]);
+        dh = std::min(dh, 360 - dh);
+        if (dh <= tol * 0.3f && hsv[1] > 0.45f * want[1] && hsv[2] > 0.12f) ++st.color_pixels[c];
+      }
+    }
+  return st;
+}
+
+VideoInfo ReadVideoInfo(const std::string& path) {
+  cv::VideoCapture cap(path);
+  if (!cap.isOpened()) throw std::runtime_error("cannot open the video " + path);
+  VideoInfo v;
+  cv::Mat frame;
+  while (cap.read(frame)) {
+    if (v.frames == 0) {
+      v.width = frame.cols;
+      v.height = frame.rows;
+    }
+    ++v.frames;
+  }
+  return v;
+}
+
+RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& robot,
+                            const analysis::WallModel& wall, const geometry::Bore& bore,
+                            const RenderOptions& opt) {
+  namespace fs = std::filesystem;
+  RenderOutputs out;
+  const fs::path dir(opt.out_dir);
+  fs::create_directories(dir);
+  analysis::PoseSolver solver(route, robot, wall);
+  kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
+  ft->loadFontData("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", 0);
+  Gl gl(opt.width, opt.height);
+  const Mesh3 cut = BoreMesh(bore, true), solid = BoreMesh(bore, false);
+
+  if (opt.overview) {
+    auto [lo, hi] = route.Bounds();
+    Vec3 center = 0.5 * (lo + hi);
+    double radius = 0.5 * (hi - lo).norm();
+    Camera cam{center + Vec3(1.0, -1.6, 0.9).normalized() * (radius / std::tan(20 * M_PI / 180) * 1.05), center, Vec3::UnitZ(), 40};
+    std::vector<Mesh3> scene = {solid};
+    analysis::PoseState start = solver.Solve(tl.start_s_mm, opt.mu_deg);
+    for (auto& m : RobotMeshes(route, robot, start, opt.mu_deg)) scene.push_back(m);
+    cv::Mat img = gl.Render(scene, cam);
+    for (const auto& g : route.fittings()) {
+      network::Pose mid = route.At(0.5 * (g.s0 + g.s1));
+      cv::Point p = gl.Project(mid.p);
+      if (p.x < 0 || p.y < 0 || p.x >= opt.width || p.y >= opt.height) continue;
+      std::string label = std::to_string(g.index) + " " + route.network().fittings[g.index].Describe();
+      int base = 0;
+      cv::Size sz = ft->getTextSize(label, 16, -1, &base);
+      cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4}, cv::Scalar(255, 255, 255), cv::FILLED);
+      cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4}, cv::Scalar(120, 120, 120), 1);
+      cv::circle(img, p, 4, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
+      ft->putText(img, label, {p.x + 9, p.y}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+    }
+    ft->putText(img, route.network().name, {20, 36}, 24, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+    WritePng(img, dir / "overview.png");
+    out.files.push_back("overview.png");
+  }
+
+  if (opt.frame_images || opt.video) {
+    fs::create_directories(dir / "frames");
+    cv::VideoWriter video;
+    const fs::path vid = dir / "traverse.webm";
+    if (opt.video) {
+      video.open(vid.string(), cv::VideoWriter::fourcc('V', 'P', '8', '0'), 8, cv::Size(opt.width, opt.height));
+      if (!video.isOpened()) throw std::runtime_error("cannot open a VP8 WebM writer for " + vid.string());
+    }
+    double g1 = 0, g2 = 0, total = 0;
+    for (int k = 0; k < opt.frames; ++k) {
+      double s = tl.start_s_mm + (tl.end_s_mm - tl.start_s_mm) * k / std::max(1, opt.frames - 1);
+      analysis::PoseState st = solver.Solve(s, opt.mu_deg, g1, g2);
+      if (st.balanced) g1 = st.delta_e1, g2 = st.delta_e2;
+      network::Pose pose = route.At(s);
+      const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
+      Camera cam{c + 750 * ViewDirection(pose.f.t), c, Vec3::UnitZ(), 40};
+      if (std::abs(ViewDirection(pose.f.t).dot(Vec3::UnitZ())) > 0.95) cam.up = Vec3::UnitX();
+      std::vector<Mesh3> scene = {cut};
+      for (auto& m : RobotMeshes(route, robot, st, opt.mu_deg)) scene.push_back(m);
+      auto t0 = std::chrono::steady_clock::now();
+      cv::Mat img = gl.Render(scene, cam);
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::ostringstream cap;
+      cap.setf(std::ios::fixed);
+      cap.precision(1);
+      cap << "t = " << (s - tl.start_s_mm) / tl.body_speed_mm_s << " s   s = " << s << " mm   route[" << st.fitting
+          << "] " << route.network().fittings[st.fitting].Describe() << "   mu = " << opt.mu_deg << " deg";
+      cv::rectangle(img, {0, opt.height - 40}, {opt.width, opt.height}, cv::Scalar(255, 255, 255), cv::FILLED);
+      ft->putText(img, cap.str(), {16, opt.height - 12}, std::clamp(opt.width / 64, 10, 22), cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+      const char* names[3] = {"A", "B", "C"};
+      for (int i = 0; i < 3; ++i) {
+        auto rgb = TrackColor(i);
+        cv::rectangle(img, {16 + 110 * i, 16}, {40 + 110 * i, 40}, cv::Scalar(rgb[2], rgb[1], rgb[0]), cv::FILLED);
+        ft->putText(img, std::string("track ") + names[i], {46 + 110 * i, 35}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+      }
+      if (opt.frame_images) {
+        WritePng(img, dir / "frames" / ("frame_" + Num(k) + ".png"));
+        out.files.push_back("frames/frame_" + Num(k) + ".png");
+      }
+      if (opt.video) video.write(img);
+    }
+    out.frame_seconds = total / std::max(1, opt.frames);
+    if (opt.video) {
+      video.release();
+      out.files.push_back("traverse.webm");
+    }
+  }
+
+  if (opt.charts) {
+    fs::create_directories(dir / "charts");
+    std::vector<Band> bands;
+    for (const auto& g : route.fittings())
+      bands.push_back({g.s0, g.s1, std::to_string(g.index) + " " + std::string(network::ToString(route.network().fittings[g.index].type))});
+    // Compression envelopes along s.
+    auto stations = analysis::Stations(route, robot, 5);
+    analysis::OrientationEnvelope env = analysis::ComputeEnvelope(solver, stations, opt.mu_deg);
+    ChartSpec comp;
+    comp.title = "Module compression along the route, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg";
+    comp.x_label = "body centre s (mm)";
+    comp.y_label = "compression (mm)";
+    comp.bands = bands;
+    for (int i = 0; i < 3; ++i) {
+      Series sr;
+      sr.name = std::string("module ") + static_cast<char>('A' + i) + " (front/rear band)";
+      sr.rgb = TrackColor(i);
+      for (const auto& p : env.poses) {
+        sr.x.push_back(p.s);
+        sr.y.push_back(p.modules[i].MaxCompression());
+        sr.y_low.push_back(std::min(p.modules[i].c_front, p.modules[i].c_rear));
+      }
+      comp.series.push_back(sr);
+    }
+    out.files.push_back("charts/compression.png");
+    WriteChartPng(comp, (dir / "charts" / "compression.png").string());
+    // Track speeds and slip vs time for the 3-OOD.
+    dynamics::SimOptions so;
+    so.layout = dynamics::Layout::k3ood;
+    dynamics::SimResult sim = dynamics::Simulate(route, robot, wall, opt.mu_deg, so);
+    std::vector<Band> tbands;
+    for (const auto& g : route.fittings()) {
+      double a = std::clamp((g.s0 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
+      double b = std::clamp((g.s1 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
+      tbands.push_back({a, b, std::to_string(g.index)});
+    }
+    ChartSpec speeds;
+    speeds.title = "Track speeds, 3-OOD, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg (Fig. 10)";
+    speeds.x_label = "time (s)";
+    speeds.y_label = "track speed (mm/s)";
+    speeds.bands = tbands;
+    ChartSpec slip = speeds;
+    slip.title = "Slip, 3-OOD, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg";
+    slip.y_label = "slip (mm/s)";
+    for (int i = 0; i < 3; ++i) {
+      Series a, b;
+      a.name = b.name = std::string("track ") + static_cast<char>('A' + i);
+      a.rgb = b.rgb = TrackColor(i);
+      for (const auto& smp : sim.series) {
+        a.x.push_back(smp.t_s);
+        a.y.push_back(smp.u_mm_s[i]);
+        b.x.push_back(smp.t_s);
+        b.y.push_back(smp.slip_mm_s[i]);
+      }
+      speeds.series.push_back(a);
+      slip.series.push_back(b);
+    }
+    WriteChartPng(speeds, (dir / "charts" / "track_speeds.png").string());
+    WriteChartPng(slip, (dir / "charts" / "slip.png").string());
+    out.files.push_back("charts/track_speeds.png");
+    out.files.push_back("charts/slip.png");
+    // Speed ratio in the widest bend vs orientation.
+    ChartSpec sweep;
+    sweep.title = "Speed ratio in route[" + std::to_string(kinematics::ComputePaths(route, robot, tl, 30).widest_fitting) + "] vs orientation";
+    sweep.x_label = "orientation mu (deg)";
+    sweep.y_label = "track speed / body speed";
+    int widest = kinematics::ComputePaths(route, robot, tl, 30).widest_fitting;
+    for (int i = 0; i < 3; ++i) {
+      Series sr;
+      sr.name = std::string("track ") + static_cast<char>('A' + i);
+      sr.rgb = TrackColor(i);
+      for (int mu = 0; mu <= 120; ++mu) {
+        sr.x.push_back(mu);
+        sr.y.push_back(kinematics::ComputePaths(route, robot, tl, mu).fittings[widest].tracks[i].speed_ratio);
+      }
+      sweep.series.push_back(sr);
+    }
+    WriteChartPng(sweep, (dir / "charts" / "speed_ratio_sweep.png").string());
+    out.files.push_back("charts/speed_ratio_sweep.png");
+  }
+  return out;
+}
+
+}  // namespace pipeclimb::render

@@ -1,0 +1,62 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "render/chart.h"
+#include "render/render.h"
+#include "support/test_networks.h"
+
+using namespace pipeclimb;
+
+TEST_CASE("render writes an overview, frames, a video and charts with content", "[render][slow]") {
+  network::Route route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+  geometry::Bore bore(route);
+  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+  auto dir = std::filesystem::temp_directory_path() / "pipeclimb_render_test";
+  std::filesystem::remove_all(dir);
+  render::RenderOptions o;
+  o.mu_deg = 30;
+  o.frames = 6;
+  o.width = 640;
+  o.height = 360;
+  o.out_dir = dir.string();
+  render::RenderOutputs out = render::RenderNetwork(route, robot::DefaultRobot(), wall, bore, o);
+  CHECK(out.files.size() == 1 + 6 + 1 + 4);
+  const std::vector<std::array<uint8_t, 3>> tracks = {render::TrackColor(0), render::TrackColor(1), render::TrackColor(2)};
+  auto overview = render::ReadImageStats((dir / "overview.png").string(), tracks);
+  CHECK(overview.width == 640);
+  CHECK(overview.non_white > 0.05 * 640 * 360);  // not blank
+  CHECK(overview.grey > 0.03 * 640 * 360);       // the bore
+  for (int k = 0; k < 6; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%03d.png", k);
+    auto f = render::ReadImageStats((dir / "frames" / name).string(), tracks);
+    INFO(name);
+    CHECK(f.width == 640);
+    CHECK(f.height == 360);
+    CHECK(f.grey > 0.05 * 640 * 360);  // bore pixels
+    // The robot shows inside the pipe in every frame: pixels of at least two track colours
+    // beyond the legend swatches (24 x 24 each).
+    int shown = 0;
+    for (long c : f.color_pixels) shown += c > 24 * 24 + 200;
+    CHECK(shown >= 2);
+  }
+  render::VideoInfo v = render::ReadVideoInfo((dir / "traverse.webm").string());
+  CHECK(v.frames == 6);
+  CHECK(v.width == 640);
+  CHECK(v.height == 360);
+  for (const char* chart : {"compression.png", "track_speeds.png", "slip.png", "speed_ratio_sweep.png"}) {
+    auto c = render::ReadImageStats((dir / "charts" / chart).string(), tracks, 12);
+    INFO(chart);
+    for (long n : c.color_pixels) CHECK(n > 200);  // every track's series is drawn in its colour
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Nice ticks", "[render]") {
+  auto t = render::NiceTicks(0, 56.2, 8);
+  REQUIRE(t.size() >= 5);
+  CHECK(t.front() == 0);
+  CHECK(t[1] - t[0] == Approx(10));
+  t = render::NiceTicks(0.33, 1.36, 6);
+  CHECK(t[1] - t[0] == Approx(0.2));
+}
