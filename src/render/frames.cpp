@@ -404,61 +404,111 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
       }
       comp.series.push_back(sr);
     }
-    out.files.push_back("charts/compression.png");
-    WriteChartPng(comp, (dir / "charts" / "compression.png").string());
-    // Track speeds and slip vs time for the 3-OOD.
-    dynamics::SimOptions so;
-    so.layout = dynamics::Layout::k3ood;
-    dynamics::SimResult sim = dynamics::Simulate(route, robot, wall, opt.mu_deg, so);
+    std::vector<std::pair<std::string, ChartSpec>> charts;
+    charts.push_back({"compression", comp});
+    // Track speeds and slip vs time for every drive layout (Fig. 10 for any route).
     std::vector<Band> tbands;
     for (const auto& g : route.fittings()) {
       double a = std::clamp((g.s0 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
       double b = std::clamp((g.s1 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
       tbands.push_back({a, b, std::to_string(g.index)});
     }
-    ChartSpec speeds;
-    speeds.title = "Track speeds, 3-OOD, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg (Fig. 10)";
-    speeds.x_label = "time (s)";
-    speeds.y_label = "track speed (mm/s)";
-    speeds.bands = tbands;
-    ChartSpec slip = speeds;
-    slip.title = "Slip, 3-OOD, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg";
-    slip.y_label = "slip (mm/s)";
-    for (int i = 0; i < 3; ++i) {
-      Series a, b;
-      a.name = b.name = std::string("track ") + static_cast<char>('A' + i);
-      a.rgb = b.rgb = TrackColor(i);
-      for (const auto& smp : sim.series) {
-        a.x.push_back(smp.t_s);
-        a.y.push_back(smp.u_mm_s[i]);
-        b.x.push_back(smp.t_s);
-        b.y.push_back(smp.slip_mm_s[i]);
+    const std::string mu_txt = std::to_string(static_cast<int>(std::lround(opt.mu_deg)));
+    for (auto layout : {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled}) {
+      dynamics::SimOptions so;
+      so.layout = layout;
+      dynamics::SimResult sim = dynamics::Simulate(route, robot, wall, opt.mu_deg, so);
+      const std::string name(dynamics::ToString(layout));
+      ChartSpec speeds;
+      speeds.title = "Track speeds, " + name + (layout == dynamics::Layout::kScheduled ? " (for mu 0)" : "") + ", mu = " + mu_txt + " deg";
+      speeds.x_label = "time (s)";
+      speeds.y_label = "track speed (mm/s)";
+      speeds.bands = tbands;
+      ChartSpec slip = speeds;
+      slip.title = "Slip (track minus ground speed), " + name + ", mu = " + mu_txt + " deg";
+      slip.y_label = "slip (mm/s)";
+      for (int i = 0; i < 3; ++i) {
+        Series a, b;
+        a.name = b.name = std::string("track ") + static_cast<char>('A' + i);
+        a.rgb = b.rgb = TrackColor(i);
+        for (const auto& smp : sim.series) {
+          a.x.push_back(smp.t_s);
+          a.y.push_back(smp.u_mm_s[i]);
+          b.x.push_back(smp.t_s);
+          b.y.push_back(smp.slip_mm_s[i]);
+        }
+        speeds.series.push_back(a);
+        slip.series.push_back(b);
       }
-      speeds.series.push_back(a);
-      slip.series.push_back(b);
+      charts.push_back({"track_speeds_" + name, speeds});
+      charts.push_back({"slip_" + name, slip});
     }
-    WriteChartPng(speeds, (dir / "charts" / "track_speeds.png").string());
-    WriteChartPng(slip, (dir / "charts" / "slip.png").string());
-    out.files.push_back("charts/track_speeds.png");
-    out.files.push_back("charts/slip.png");
-    // Speed ratio in the widest bend vs orientation.
-    ChartSpec sweep;
-    sweep.title = "Speed ratio in route[" + std::to_string(kinematics::ComputePaths(route, robot, tl, 30).widest_fitting) + "] vs orientation";
+    // Verdict margins along the route (mm), the least over the modules at each station.
+    ChartSpec margins;
+    margins.title = "Clearance margins along the route, mu = " + mu_txt + " deg (below 0 fails)";
+    margins.x_label = "body centre s (mm)";
+    margins.y_label = "margin (mm)";
+    margins.bands = bands;
+    {
+      Series fit, stroke, chassis;
+      fit.name = "fit (bore within reach)";
+      stroke.name = "stroke (16 mm less compression)";
+      chassis.name = "chassis clearance";
+      fit.rgb = NeutralColor(0);
+      stroke.rgb = NeutralColor(1);
+      chassis.rgb = NeutralColor(2);
+      const double lo = robot.free_radius_mm - robot.stroke_mm, hi = robot.free_radius_mm;
+      for (const auto& p : env.poses) {
+        const double rw = route.At(p.s).bore_radius;
+        double cmax = 0;
+        for (const auto& m : p.modules) cmax = std::max(cmax, m.MaxCompression());
+        fit.x.push_back(p.s);
+        fit.y.push_back(std::min(hi - rw, rw - lo));
+        stroke.x.push_back(p.s);
+        stroke.y.push_back(robot.stroke_mm - cmax);
+        chassis.x.push_back(p.s);
+        chassis.y.push_back(p.chassis_clearance_mm - robot.clearance_margin_mm);
+      }
+      margins.series = {fit, stroke, chassis};
+    }
+    charts.push_back({"margins", margins});
+    // Speed ratio in the widest bend and path length vs orientation over one period.
+    const int widest = kinematics::ComputePaths(route, robot, tl, 30).widest_fitting;
+    ChartSpec sweep, length;
+    sweep.title = "Speed ratio in route[" + std::to_string(widest) + "] (" + route.network().fittings[widest].Describe() + ") vs orientation";
     sweep.x_label = "orientation mu (deg)";
     sweep.y_label = "track speed / body speed";
-    int widest = kinematics::ComputePaths(route, robot, tl, 30).widest_fitting;
+    length.title = "Path length of each track over the route vs orientation";
+    length.x_label = "orientation mu (deg)";
+    length.y_label = "path length (mm)";
+    std::vector<kinematics::OrientationPaths> per_mu;
+    for (int mu = 0; mu <= 120; ++mu) per_mu.push_back(kinematics::ComputePaths(route, robot, tl, mu));
     for (int i = 0; i < 3; ++i) {
-      Series sr;
-      sr.name = std::string("track ") + static_cast<char>('A' + i);
-      sr.rgb = TrackColor(i);
+      Series sr, ln;
+      sr.name = ln.name = std::string("track ") + static_cast<char>('A' + i);
+      sr.rgb = ln.rgb = TrackColor(i);
       for (int mu = 0; mu <= 120; ++mu) {
         sr.x.push_back(mu);
-        sr.y.push_back(kinematics::ComputePaths(route, robot, tl, mu).fittings[widest].tracks[i].speed_ratio);
+        sr.y.push_back(per_mu[mu].fittings[widest].tracks[i].speed_ratio);
+        ln.x.push_back(mu);
+        ln.y.push_back(per_mu[mu].total_path_mm[i]);
       }
       sweep.series.push_back(sr);
+      length.series.push_back(ln);
     }
-    WriteChartPng(sweep, (dir / "charts" / "speed_ratio_sweep.png").string());
-    out.files.push_back("charts/speed_ratio_sweep.png");
+    charts.push_back({"speed_ratio_sweep", sweep});
+    charts.push_back({"path_length_sweep", length});
+    // Each chart at report size and at print size (twice the pixels, same layout).
+    fs::create_directories(dir / "charts" / "print");
+    for (auto& [name, spec] : charts) {
+      WriteChartPng(spec, (dir / "charts" / (name + ".png")).string());
+      out.files.push_back("charts/" + name + ".png");
+      ChartSpec big = spec;
+      big.width *= 2;
+      big.height *= 2;
+      WriteChartPng(big, (dir / "charts" / "print" / (name + ".png")).string());
+      out.files.push_back("charts/print/" + name + ".png");
+    }
   }
   return out;
 }

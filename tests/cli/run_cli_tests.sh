@@ -368,6 +368,21 @@ run simulate tests/bad/nps_11.json
 expect_err simulate_bad_network 2 'tests/bad/nps_11\.json:4:20: pipe\.nps'
 
 # ---------------------------------------------------------------------------------------------
+# 4e. render (issue 6): files written headless; bad options write nothing.
+# ---------------------------------------------------------------------------------------------
+d=$(fresh_dir "render")
+run render "$NET" --mu 30 --frames 3 --size 320x180 --out "$d/r" --what overview,frames,video
+if [ "$RC" -eq 0 ] && [ -s "$d/r/overview.png" ] && [ -s "$d/r/frames/frame_002.png" ] && [ -s "$d/r/traverse.webm" ] && \
+   [ "$(head -c 4 "$d/r/traverse.webm" | od -An -tx1 | tr -d ' ')" = "1a45dfa3" ]; then ok render_writes_files
+else fail render_writes_files "rc $RC: $(ls -R "$d" | tr '\n' ' ')"; fi
+d=$(fresh_dir "render-bad")
+run render "$NET" --size 12x12 --out "$d/r"
+expect_err render_bad_size 2 '--size: "12x12"'
+if [ -e "$d/r" ]; then fail render_bad_size_nothing_written "$d/r exists"; else ok render_bad_size_nothing_written; fi
+run render "$NET" --what pictures --out "$d/r"
+expect_err render_bad_what 2 '--what: "pictures" is not allowed'
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)

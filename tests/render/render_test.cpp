@@ -20,7 +20,7 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
   o.height = 360;
   o.out_dir = dir.string();
   render::RenderOutputs out = render::RenderNetwork(route, robot::DefaultRobot(), wall, bore, o);
-  CHECK(out.files.size() == 1 + 6 + 1 + 4);
+  CHECK(out.files.size() == 1 + 6 + 1 + 2 * (1 + 8 + 1 + 2));
   const std::vector<std::array<uint8_t, 3>> tracks = {render::TrackColor(0), render::TrackColor(1), render::TrackColor(2)};
   auto overview = render::ReadImageStats((dir / "overview.png").string(), tracks);
   CHECK(overview.width == 640);
@@ -40,11 +40,16 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
     for (long c : f.color_pixels) shown += c > 24 * 24 + 200;
     CHECK(shown >= 2);
   }
+  auto margins = render::ReadImageStats((dir / "charts" / "margins.png").string(), {render::NeutralColor(1), render::NeutralColor(2)}, 12);
+  for (long n : margins.color_pixels) CHECK(n > 200);
+  auto print = render::ReadImageStats((dir / "charts" / "print" / "margins.png").string(), {});
+  CHECK(print.width == 2000);
   render::VideoInfo v = render::ReadVideoInfo((dir / "traverse.webm").string());
   CHECK(v.frames == 6);
   CHECK(v.width == 640);
   CHECK(v.height == 360);
-  for (const char* chart : {"compression.png", "track_speeds.png", "slip.png", "speed_ratio_sweep.png"}) {
+  for (const char* chart : {"compression.png", "track_speeds_3ood.png", "slip_locked.png", "track_speeds_cascade.png",
+                            "speed_ratio_sweep.png", "path_length_sweep.png", "print/track_speeds_3ood.png"}) {
     auto c = render::ReadImageStats((dir / "charts" / chart).string(), tracks, 12);
     INFO(chart);
     for (long n : c.color_pixels) CHECK(n > 200);  // every track's series is drawn in its colour
