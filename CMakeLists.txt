@@ -30,6 +30,7 @@ add_subdirectory(src/kinematics)
 add_subdirectory(src/analysis)
 add_subdirectory(src/dynamics)
 add_subdirectory(src/render)
+add_subdirectory(src/report)
 add_subdirectory(src/cli)
 
 if(PIPECLIMB_BUILD_TESTS)

@@ -17,5 +17,6 @@ void SetupCheck(CLI::App& app, Runner* run);
 void SetupEnvelope(CLI::App& app, Runner* run);
 void SetupSimulate(CLI::App& app, Runner* run);
 void SetupRender(CLI::App& app, Runner* run);
+void SetupReport(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

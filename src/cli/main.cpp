@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   SetupCheck(app, &run);
   SetupSimulate(app, &run);
   SetupRender(app, &run);
+  SetupReport(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -52,24 +52,35 @@ class Table {
       rows_.push_back(st);
     }
   }
-  // Linear interpolation in s (clamped at the ends).
+  // Cubic Hermite interpolation in s with centred-difference slopes (Catmull-Rom on the uneven
+  // station spacing): C1, so the implicit integrator's Newton sees no kinks at the stations.
   Station At(double s_mm) const {
     if (s_mm <= rows_.front().s_mm) return rows_.front();
     if (s_mm >= rows_.back().s_mm) return rows_.back();
     auto it = std::upper_bound(rows_.begin(), rows_.end(), s_mm,
                                [](double v, const Station& r) { return v < r.s_mm; });
-    const Station& b = *it;
-    const Station& a = *(it - 1);
-    double t = (s_mm - a.s_mm) / (b.s_mm - a.s_mm);
+    const size_t j = static_cast<size_t>(it - rows_.begin());  // rows_[j-1] <= s < rows_[j]
+    const Station& a = rows_[j - 1];
+    const Station& b = rows_[j];
+    const double h = b.s_mm - a.s_mm, t = (s_mm - a.s_mm) / h;
+    const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
+    const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);
+    auto slope = [&](size_t k, auto get) {  // d/ds at row k
+      size_t lo = k > 0 ? k - 1 : k, hi = k + 1 < rows_.size() ? k + 1 : k;
+      return (get(rows_[hi]) - get(rows_[lo])) / (rows_[hi].s_mm - rows_[lo].s_mm);
+    };
+    auto interp = [&](auto get) {
+      return h00 * get(a) + h10 * h * slope(j - 1, get) + h01 * get(b) + h11 * h * slope(j, get);
+    };
     Station o;
     o.s_mm = s_mm;
     for (int i = 0; i < 3; ++i) {
-      o.normal_n[i] = a.normal_n[i] + t * (b.normal_n[i] - a.normal_n[i]);
-      o.w[i] = a.w[i] + t * (b.w[i] - a.w[i]);
-      o.w_design[i] = a.w_design[i] + t * (b.w_design[i] - a.w_design[i]);
+      o.normal_n[i] = std::max(0.0, interp([i](const Station& r) { return r.normal_n[i]; }));
+      o.w[i] = interp([i](const Station& r) { return r.w[i]; });
+      o.w_design[i] = interp([i](const Station& r) { return r.w_design[i]; });
     }
-    o.climb = a.climb + t * (b.climb - a.climb);
-    o.z_mm = a.z_mm + t * (b.z_mm - a.z_mm);
+    o.climb = interp([](const Station& r) { return r.climb; });
+    o.z_mm = interp([](const Station& r) { return r.z_mm; });
     return o;
   }
   const std::vector<Station>& rows() const { return rows_; }

@@ -1,0 +1,38 @@
+// The batch HTML report (SPEC.md §4): index.html with one row per network and a page per network,
+// from the Mustache templates in templates/ (compiled in), written to a temporary folder and moved
+// into place when complete.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "robot/robot.h"
+
+namespace pipeclimb::report {
+
+struct ReportOptions {
+  std::vector<std::string> networks;
+  std::string out_dir;
+  int jobs = 2;
+  std::vector<double> mus = {0, 30, 60};
+  double render_mu_deg = 30;
+  int frames = 12;
+  double check_step_mm = 10;  ///< body-centre station spacing of the verdicts
+  std::string version;
+};
+
+struct ReportResult {
+  int networks = 0;
+  int failed_verdicts = 0;  ///< networks whose check failed
+  int invalid = 0;          ///< networks whose input was invalid (an error row and page)
+};
+
+/// Writes the report. Progress goes to `progress` (one line per network and stage) when given.
+/// Throws std::runtime_error if the report folder cannot be written.
+ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& options,
+                         void (*progress)(const std::string&) = nullptr);
+
+/// A folder name for a network file that cannot leave --out: [a-z0-9_-] only.
+std::string Slug(const std::string& path);
+
+}  // namespace pipeclimb::report
