@@ -18,3 +18,4 @@ target_compile_definitions(pipeclimb_tests PRIVATE
 include(Catch)
 catch_discover_tests(pipeclimb_tests)
 add_subdirectory(cli)
+add_subdirectory(report)

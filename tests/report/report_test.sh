@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Report tests: escaping of network-supplied strings, every local src/href resolves, an error row
+# for an invalid network with exit 2, an interrupted run leaves the previous report intact, and
+# the pages load in headless Chromium with no missing resource or script error.
+# Usage: report_test.sh BINARY SOURCE_DIR
+set -u
+BIN=$(cd "$(dirname "$1")" && pwd)/$(basename "$1")
+SRC=$(cd "$2" && pwd)
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/pipeclimb-report-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+PASS=0; FAIL=0
+ok() { PASS=$((PASS + 1)); echo "ok $1"; }
+fail() { FAIL=$((FAIL + 1)); echo "FAIL $1: $2"; }
+export -n DISPLAY 2>/dev/null; unset DISPLAY
+
+# A network whose name is a script, beside the paper network and an invalid file.
+python3 - "$SRC/networks/mpc3-paper.json" "$TMP/evil.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["name"] = "<script>alert(1)</script>"
+d["description"] = "A & B <b>bold</b> \"quoted\""
+json.dump(d, open(sys.argv[2], "w"))
+PY
+cd "$SRC"
+"$BIN" report networks/mpc3-paper.json "$TMP/evil.json" tests/bad/nps_11.json --out "$TMP/out/report" --jobs 2 --frames 3 >"$TMP/stdout" 2>"$TMP/stderr"
+rc=$?
+if [ "$rc" -eq 2 ]; then ok report_invalid_input_exit_2; else fail report_invalid_input_exit_2 "exit $rc"; fi
+idx="$TMP/out/report/index.html"
+if [ -s "$idx" ] && grep -q 'INVALID' "$idx" && grep -q 'nps_11.json:4:20: pipe.nps' "$idx" && [ -s "$TMP/out/report/nps_11/index.html" ]; then ok report_error_row_and_page
+else fail report_error_row_and_page "no error row/page"; fi
+if grep -q '&lt;script&gt;alert(1)&lt;/script&gt;' "$idx" && ! grep -q '<script>alert(1)' "$idx" && \
+   ! grep -rq --include='*.html' '<script>alert(1)' "$TMP/out/report" && grep -q 'A &amp; B &lt;b&gt;bold&lt;/b&gt;' "$TMP/out/report/evil/index.html"; then ok report_escapes_network_strings
+else fail report_escapes_network_strings "unescaped name or description"; fi
+if grep -q 'networks/mpc3-paper.json: ' "$TMP/stderr" && grep -q 'done\]' "$TMP/stderr"; then ok report_progress_on_stderr; else fail report_progress_on_stderr "no progress lines"; fi
+why=$(python3 - "$TMP/out/report" <<'PY'
+import html.parser, os, sys, urllib.parse
+root = sys.argv[1]
+bad = []
+class P(html.parser.HTMLParser):
+    def handle_starttag(self, tag, attrs):
+        for k, v in attrs:
+            if k in ("src", "href") and v and not v.startswith("#"):
+                u = urllib.parse.urlparse(v)
+                if u.scheme or u.netloc:
+                    bad.append("%s: remote %s" % (self.page, v)); continue
+                p = os.path.normpath(os.path.join(os.path.dirname(self.page), urllib.parse.unquote(u.path)))
+                if not os.path.exists(p): bad.append("%s: missing %s" % (self.page, v))
+                if not os.path.abspath(p).startswith(os.path.abspath(root)): bad.append("%s: outside %s" % (self.page, v))
+n = 0
+for d, _, files in os.walk(root):
+    for f in files:
+        if f.endswith(".html"):
+            p = P(); p.page = os.path.join(d, f); p.feed(open(p.page, encoding="utf-8").read()); n += 1
+if n < 4: bad.append("only %d pages" % n)
+print("; ".join(bad[:5]))
+PY
+)
+if [ -z "$why" ]; then ok report_local_links_resolve; else fail report_local_links_resolve "$why"; fi
+
+# Interrupted run: the previous report stays as it was.
+before=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
+"$BIN" report networks/mpc3-paper.json networks/plant-riser-nps10.json --out "$TMP/out/report" --jobs 1 >/dev/null 2>&1 &
+pid=$!
+sleep 3
+kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+after=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
+if [ "$before" = "$after" ]; then ok report_interrupted_keeps_previous; else fail report_interrupted_keeps_previous "report changed"; fi
+
+# Headless Chromium: index and a network page, screenshots, no missing resource or script error.
+if command -v chromium >/dev/null 2>&1; then
+  for page in index.html mpc3-paper/index.html; do
+    prof="$TMP/chrome-$RANDOM"
+    timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update \
+      --disable-sync --no-first-run --user-data-dir="$prof" --enable-logging=stderr --v=0 --window-size=1280,2400 \
+      --screenshot="$TMP/shot.png" "file://$TMP/out/report/$page" >"$TMP/chrome.out" 2>"$TMP/chrome.err"
+    if [ -s "$TMP/shot.png" ] && ! grep -Eq 'ERR_FILE_NOT_FOUND|net::ERR_|Uncaught|Failed to load resource' "$TMP/chrome.err"; then ok "chromium_$page"
+    else fail "chromium_$page" "$(grep -E 'ERR_|Uncaught|Failed' "$TMP/chrome.err" | head -2)"; fi
+    rm -f "$TMP/shot.png"
+  done
+else
+  fail chromium "chromium is not installed (scripts/setup.sh installs it)"
+fi
+echo "$PASS passed, $FAIL failed"
+[ "$FAIL" -eq 0 ]
