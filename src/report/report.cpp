@@ -312,7 +312,8 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
       add("centreline D_pipe", "3023.49 mm", F(route.length(), 2) + " mm", F(route.length() - 3023.49, 2) + " mm", "the paper took π = 3.14");
       add("body speed", "50.24 mm/s", F(tl.body_speed_mm_s, 2) + " mm/s", F(tl.body_speed_mm_s - 50.24, 2) + " mm/s", "π = 3.14 in (P 8)");
       add("traverse time", "60 s", F(tl.traverse_time_s, 2) + " s", F(tl.traverse_time_s - 60, 2) + " s",
-          "the paper divides 3016.49 mm, neither D_pipe nor D_R, by 50.24 mm/s; D_R = 2824.49 mm at 50.27 mm/s is 56.19 s");
+          "the paper divides 3016.49 mm, neither D_pipe nor D_R, by 50.24 mm/s; our D_R = " + F(tl.end_s_mm - tl.start_s_mm, 2) +
+              " mm at " + F(tl.body_speed_mm_s, 2) + " mm/s is " + F(tl.traverse_time_s, 2) + " s");
       const double paper_speed[3][3] = {{33.69, 58.51, 58.51}, {35.90, 64.57, 50.24}, {41.96, 66.78, 41.96}};
       const double mus[3] = {0, 30, 60};
       for (int k = 0; k < 3; ++k) {
@@ -322,9 +323,27 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
             F(t[0].speed_mm_s, 2) + " / " + F(t[1].speed_mm_s, 2) + " / " + F(t[2].speed_mm_s, 2),
             F(100 * (t[0].speed_mm_s / paper_speed[k][0] - 1), 2) + " %", "the paper's speeds use π = 3.14 (× π/3.14 = +0.05 %)");
       }
-      add("preload in straight pipe", "1.25 mm", "1.25 mm", "0", "the free radius is chosen from it (138.0 + 1.25 mm)");
-      add("compression near the bends", "+1.5 mm", "+1.1 to +2.4 mm", "about ±0.8 mm",
-          "rigid bars on a straight chord against the paper's independent roller wheels (see the README)");
+      // Compressions from the suspension model: the middle of the first straight, and the
+      // middles of the two bends at the paper's three orientations.
+      analysis::PoseSolver solver(route, robot, wall);
+      const auto& g0 = route.fittings()[0];
+      analysis::PoseState straight = solver.Solve(0.5 * (g0.s0 + g0.s1), 0);
+      const double preload = straight.modules[0].MaxCompression();
+      double lo = 1e9, hi = -1e9;
+      for (int fit : {1, 3})
+        for (double mu : {0.0, 30.0, 60.0}) {
+          const auto& g = route.fittings()[fit];
+          analysis::PoseState p = solver.Solve(0.5 * (g.s0 + g.s1), mu);
+          for (const auto& m : p.modules) {
+            lo = std::min(lo, m.MaxCompression() - preload);
+            hi = std::max(hi, m.MaxCompression() - preload);
+          }
+        }
+      add("preload in the vertical straight", "1.25 mm", F(preload, 2) + " mm", F(preload - 1.25, 2) + " mm",
+          "the free radius is chosen from it (138.0 + 1.25 mm)");
+      add("compression increase in the bends", "+1.5 mm", "+" + F(lo, 2) + " to +" + F(hi, 2) + " mm",
+          F(lo - 1.5, 2) + " to " + F(hi - 1.5, 2) + " mm",
+          "rigid bars on a straight chord (ours) against the paper's independent roller wheels (MSC Adams); middles of both bends, μ 0, 30, 60");
       paper.set("rows", rows);
       page.set("paper", paper);
     }
