@@ -66,16 +66,39 @@ kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 after=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
 if [ "$before" = "$after" ]; then ok report_interrupted_keeps_previous; else fail report_interrupted_keeps_previous "report changed"; fi
 
-# Headless Chromium: index and a network page, screenshots, no missing resource or script error.
+# Headless Chromium: index and a network page, screenshots; every file the browser asked for must
+# exist (its verbose log lists each file URL it loads) and no script error may appear.
+chrome_check() {  # URL -> prints problems, empty when clean
+  local prof="$TMP/chrome-$RANDOM"
+  timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update \
+    --disable-sync --no-first-run --user-data-dir="$prof" --enable-logging=stderr --v=1 --window-size=1280,2400 \
+    --screenshot="$TMP/shot.png" "$1" >"$TMP/chrome.out" 2>"$TMP/chrome.err"
+  [ -s "$TMP/shot.png" ] || echo "no screenshot"
+  rm -f "$TMP/shot.png"
+  grep -E 'Uncaught|CONSOLE.*[Ee]rror' "$TMP/chrome.err" | head -2
+  python3 - "$TMP/chrome.err" <<'PY'
+import os, re, sys, urllib.parse
+seen = set()
+for line in open(sys.argv[1], errors="replace"):
+    m = re.search(r"FileURLLoader::Start: (file://\S+)", line)
+    if m:
+        p = urllib.parse.unquote(urllib.parse.urlparse(m.group(1)).path)
+        if p not in seen and not os.path.exists(p): print("missing " + p)
+        seen.add(p)
+if len(seen) < 2: print("the log lists no loaded files (%d)" % len(seen))
+PY
+}
 if command -v chromium >/dev/null 2>&1; then
+  # The check itself must catch a missing file and a script error.
+  mkdir -p "$TMP/neg"
+  echo '<!DOCTYPE html><html><head><link rel="stylesheet" href="style.css"></head><body><img src="missing.png"><script>undefinedFunction();</script></body></html>' >"$TMP/neg/p.html"
+  echo 'body{}' >"$TMP/neg/style.css"
+  neg=$(chrome_check "file://$TMP/neg/p.html")
+  if echo "$neg" | grep -q 'missing.png' && echo "$neg" | grep -q 'Uncaught'; then ok chromium_check_catches_errors
+  else fail chromium_check_catches_errors "did not catch: $neg"; fi
   for page in index.html mpc3-paper/index.html; do
-    prof="$TMP/chrome-$RANDOM"
-    timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-background-networking --disable-component-update \
-      --disable-sync --no-first-run --user-data-dir="$prof" --enable-logging=stderr --v=0 --window-size=1280,2400 \
-      --screenshot="$TMP/shot.png" "file://$TMP/out/report/$page" >"$TMP/chrome.out" 2>"$TMP/chrome.err"
-    if [ -s "$TMP/shot.png" ] && ! grep -Eq 'ERR_FILE_NOT_FOUND|net::ERR_|Uncaught|Failed to load resource' "$TMP/chrome.err"; then ok "chromium_$page"
-    else fail "chromium_$page" "$(grep -E 'ERR_|Uncaught|Failed' "$TMP/chrome.err" | head -2)"; fi
-    rm -f "$TMP/shot.png"
+    why=$(chrome_check "file://$TMP/out/report/$page")
+    if [ -z "$why" ]; then ok "chromium_$page"; else fail "chromium_$page" "$(echo "$why" | head -3 | tr '\n' ' ')"; fi
   done
 else
   fail chromium "chromium is not installed (scripts/setup.sh installs it)"
