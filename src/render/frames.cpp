@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/freetype.hpp>
@@ -303,8 +304,12 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
   kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
   cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
   ft->loadFontData("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", 0);
-  Gl gl(opt.width, opt.height);
   const Mesh3 cut = BoreMesh(bore, true), solid = BoreMesh(bore, false);
+  {
+  // One OSMesa context at a time in the process (reports render networks from several threads).
+  static std::mutex gl_mutex;
+  std::lock_guard<std::mutex> gl_lock(gl_mutex);
+  Gl gl(opt.width, opt.height);
 
   if (opt.overview) {
     auto [lo, hi] = route.Bounds();
@@ -380,6 +385,8 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
     }
   }
 
+  }  // OSMesa done
+
   if (opt.charts) {
     fs::create_directories(dir / "charts");
     std::vector<Band> bands;
@@ -417,7 +424,8 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
     for (auto layout : {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled}) {
       dynamics::SimOptions so;
       so.layout = layout;
-      dynamics::SimResult sim = dynamics::Simulate(route, robot, wall, opt.mu_deg, so);
+      out.simulations.push_back(dynamics::Simulate(route, robot, wall, opt.mu_deg, so));
+      const dynamics::SimResult& sim = out.simulations.back();
       const std::string name(dynamics::ToString(layout));
       ChartSpec speeds;
       speeds.title = "Track speeds, " + name + (layout == dynamics::Layout::kScheduled ? " (for mu 0)" : "") + ", mu = " + mu_txt + " deg";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "analysis/wall.h"
+#include "dynamics/simulate.h"
 #include "geometry/bore.h"
 #include "network/route.h"
 #include "robot/robot.h"
@@ -26,6 +27,9 @@ struct RenderOptions {
 struct RenderOutputs {
   std::vector<std::string> files;  ///< every file written, relative to out_dir
   double frame_seconds = 0;        ///< mean time to render one frame
+  /// The simulations behind the drive charts (3ood, cascade, locked, scheduled), so a caller
+  /// need not run them again.
+  std::vector<dynamics::SimResult> simulations;
 };
 
 /// Pixel counts of an image (for tests): not white, grey (the bore), and of the hue of each of

@@ -50,7 +50,6 @@ void WriteText(const fs::path& p, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
-std::mutex g_render_mutex;  // one OSMesa renderer at a time
 std::mutex g_progress_mutex;
 
 struct Row {
@@ -204,16 +203,26 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     page.set("verdict", row.verdict);
     page.set("verdict_class", failed ? "fail" : "pass");
     page.set("verdict_text", failed ? "the robot does not get through: " + row.worst : (warns ? "the robot gets through, with warnings: " + row.worst : "the robot gets through in every orientation"));
-    // Drives under load.
-    say("simulate");
+    // Pictures (and the four simulations behind their drive charts).
+    render::RenderOutputs pictures;
+    say("render");
+    {
+      render::RenderOptions ro;
+      ro.mu_deg = opt.render_mu_deg;
+      ro.frames = opt.frames;
+      ro.width = 960;
+      ro.height = 540;
+      ro.out_dir = dir.string();
+      pictures = render::RenderNetwork(route, robot, wall, bore, ro);
+    }
+    // Drives under load: the render's simulations.
     list drives;
     json sj = json::array();
     std::string traverse3;
-    for (auto l : {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled}) {
-      dynamics::SimOptions so;
-      so.layout = l;
-      so.record = l == dynamics::Layout::k3ood;
-      dynamics::SimResult sim = dynamics::Simulate(route, robot, wall, opt.render_mu_deg, so);
+    const dynamics::Layout layouts[] = {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled};
+    for (size_t k = 0; k < pictures.simulations.size() && k < 4; ++k) {
+      const dynamics::Layout l = layouts[k];
+      const dynamics::SimResult& sim = pictures.simulations[k];
       const auto& s = sim.summary;
       data r;
       r.set("drive", std::string(dynamics::ToString(l)) + (l == dynamics::Layout::kScheduled ? " (for μ 0)" : ""));
@@ -262,18 +271,6 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
           es << F(p.s, 2) << "," << static_cast<char>('A' + i) << "," << F(p.modules[i].c_front, 4) << "," << F(p.modules[i].c_rear, 4) << ","
              << F(p.modules[i].tilt_deg, 4) << "," << p.modules[i].contacts << "," << F(p.modules[i].normal_n, 3) << "\n";
       WriteText(dir / "envelope.csv", es.str());
-    }
-    // Pictures.
-    say("render");
-    {
-      std::lock_guard<std::mutex> lock(g_render_mutex);
-      render::RenderOptions ro;
-      ro.mu_deg = opt.render_mu_deg;
-      ro.frames = opt.frames;
-      ro.width = 960;
-      ro.height = 540;
-      ro.out_dir = dir.string();
-      render::RenderNetwork(route, robot, wall, bore, ro);
     }
     row.thumb = true;
     list frames;
