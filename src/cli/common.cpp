@@ -49,17 +49,10 @@ std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
   if (sweep_deg > 0) {
     if (!mu.empty()) throw InputError("command line", {}, "--sweep", "give --mu or --sweep, not both");
     if (!(sweep_deg <= 120)) throw InputError("command line", {}, "--sweep", Fixed(sweep_deg, 3) + " is outside (0, 120] degrees");
-    std::vector<double> out;
-    const int n = static_cast<int>(std::ceil(120.0 / sweep_deg - 1e-9));
-    for (int k = 0; k < n; ++k) out.push_back(k * sweep_deg);
-    return out;
+    return kinematics::SweepAngles(sweep_deg);
   }
   if (mu.empty()) return {0, 30, 60};
-  if (mu == "all") {
-    std::vector<double> out;
-    for (int k = 0; k < 120; ++k) out.push_back(k);
-    return out;
-  }
+  if (mu == "all") return kinematics::SweepAngles(1.0);
   std::vector<double> out;
   size_t start = 0;
   while (start <= mu.size()) {

@@ -127,8 +127,6 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, Bgr(s.rgb), cv::LINE_AA);
     cv::addWeighted(layer, 0.22, img, 0.78, 0, img);
   }
-  cv::Mat clip = img(cv::Rect(left, top, right - left, bottom - top));
-  (void)clip;
   const int thick = std::max(2, static_cast<int>(std::round(2 * scale)));
   for (const auto& s : spec.series) {
     for (size_t i = 1; i < s.x.size(); ++i) {

@@ -15,8 +15,9 @@ namespace reader_detail = network::reader_detail;
 struct Field {
   const char* key;  // "section.name"
   double Robot::*member;
-  double lo, hi;  // allowed (lo, hi]
+  double lo, hi;  // allowed (lo, hi], or [lo, hi] when zero_ok
   const char* source;
+  bool zero_ok = false;
 };
 
 const Field kFields[] = {
@@ -44,8 +45,8 @@ const Field kFields[] = {
      "assumed: rubber track on steel pipe, 0.6"},
     {"traction.creep_speed_mm_s", &Robot::creep_speed_mm_s, 0, 1000,
      "assumed: 2 mm/s (4 % of the track speed) for the regularised Coulomb law"},
-    {"traction.rolling_resistance_coefficient", &Robot::rolling_resistance_coefficient, -1e-300, 1,
-     "assumed: 0.02 of the normal force, a rubber track"},
+    {"traction.rolling_resistance_coefficient", &Robot::rolling_resistance_coefficient, 0, 1,
+     "assumed: 0.02 of the normal force, a rubber track", true},
     {"inertia.output_inertia_kg_m2", &Robot::output_inertia_kg_m2, 0, 10,
      "assumed: output shaft, bevel gears, sprocket and track of one module, 2e-5 kg m^2"},
     {"motor.stall_torque_nm", &Robot::motor_stall_torque_nm, 0, 1000,
@@ -55,8 +56,8 @@ const Field kFields[] = {
      "assumed: 130 rpm no-load, so the motor runs near the paper's 120 rpm in a climb"},
     {"motor.inertia_kg_m2", &Robot::motor_inertia_kg_m2, 0, 10,
      "assumed: rotor, worm and ring gears at the input, 1e-5 kg m^2"},
-    {"checks.clearance_margin_mm", &Robot::clearance_margin_mm, -1e-300, 1000,
-     "assumed: 5 mm between chassis and wall"},
+    {"checks.clearance_margin_mm", &Robot::clearance_margin_mm, 0, 1000,
+     "assumed: 5 mm between chassis and wall", true},
     {"checks.traction_safety_factor", &Robot::traction_safety_factor, 0, 100,
      "assumed: traction must exceed 1.5 x the weight component along the pipe"},
 };
@@ -155,10 +156,10 @@ Robot ReadRobot(const network::JsonDoc& doc) {
     if (!rd.Has(obj, name)) continue;
     std::string ptr = obj + "/" + name;
     double v = rd.Number(ptr);
-    if (!(v > f.lo) || v > f.hi)
-      rd.Fail(ptr, reader_detail::Fmt(v) + " is outside the allowed range " +
-                       (f.lo < 0 ? "[0, " : "(" + reader_detail::Fmt(f.lo) + ", ") +
-                       reader_detail::Fmt(f.hi) + "]");
+    const bool low_ok = f.zero_ok ? v >= f.lo : v > f.lo;
+    if (!low_ok || v > f.hi)
+      rd.Fail(ptr, reader_detail::Fmt(v) + " is outside the allowed range " + (f.zero_ok ? "[" : "(") +
+                       reader_detail::Fmt(f.lo) + ", " + reader_detail::Fmt(f.hi) + "]");
     r.*f.member = v;
     r.sources[f.key] = from;
   }

@@ -65,6 +65,11 @@ TEST_CASE("Bad robot files name the field and the value", "[robot]") {
   CHECK(e.field() == "geometry.roller_offsets_mm[2]");
   e = ErrorOf(R"({"format": "pipeclimb-robot/1", "geometry": {"stroke_mm": 140}})");
   CHECK(e.field() == "geometry.stroke_mm");
+  // Zero is allowed where it means "none", and the message says so.
+  CHECK(Read(R"({"format": "pipeclimb-robot/1", "checks": {"clearance_margin_mm": 0}})").clearance_margin_mm == 0);
+  e = ErrorOf(R"({"format": "pipeclimb-robot/1", "checks": {"clearance_margin_mm": -1}})");
+  CHECK(e.field() == "checks.clearance_margin_mm");
+  CHECK_THAT(e.message(), Catch::Contains("[0, 1000]"));
   e = ErrorOf(R"({"format": "pipeclimb-robot/2"})");
   CHECK(e.field() == "format");
 }
