@@ -18,5 +18,6 @@ void SetupEnvelope(CLI::App& app, Runner* run);
 void SetupSimulate(CLI::App& app, Runner* run);
 void SetupRender(CLI::App& app, Runner* run);
 void SetupReport(CLI::App& app, Runner* run);
+void SetupImport(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   SetupSimulate(app, &run);
   SetupRender(app, &run);
   SetupReport(app, &run);
+  SetupImport(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -239,7 +239,9 @@ std::string FieldName(const std::string& ptr) {
   return out;
 }
 
-JsonDoc JsonDoc::Load(const std::string& path) {
+JsonDoc JsonDoc::Load(const std::string& path) { return Parse(ReadTextFile(path), path); }
+
+std::string ReadTextFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path, {}, "", "is a directory, not a network file");
@@ -250,7 +252,7 @@ JsonDoc JsonDoc::Load(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError(path, {}, "", "cannot read the file");
-  return Parse(ss.str(), path);
+  return ss.str();
 }
 
 SourceLoc JsonDoc::LocOf(const std::string& pointer) const {

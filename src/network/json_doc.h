@@ -31,6 +31,9 @@ class JsonDoc {
   std::unordered_map<std::string, SourceLoc> locs_;
 };
 
+/// Reads a whole file (throws InputError naming the file when it cannot be read or is a folder).
+std::string ReadTextFile(const std::string& path);
+
 /// A JSON pointer as a field name for messages: "/route/3/angle_deg" -> "route[3].angle_deg".
 std::string FieldName(const std::string& pointer);
 

@@ -1,6 +1,7 @@
 #include "network/network.h"
 
 #include "network/json_reader.h"
+#include "network/pcf.h"
 
 #include <cmath>
 #include <filesystem>
@@ -129,6 +130,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
   std::string type =
       r.Enum(ptr + "/type", {"pipe", "elbow", "bend", "reducer", "tee", "cap"});
   f.loc = r.Loc(ptr);
+  if (r.Has(ptr, "source")) f.source = r.String(ptr + "/source");
   f.pipe = r.Has(ptr, "pipe") ? ReadPipe(r, ptr + "/pipe") : current;
   f.pipe_out = f.pipe;
   const std::string what = std::string(type == "elbow" ? "an " : "a ") + type;
@@ -147,13 +149,13 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
 
   if (type == "pipe") {
     f.type = FittingType::kPipe;
-    r.AllowOnly(ptr, {"type", "length_mm", "pipe"}, what);
+    r.AllowOnly(ptr, {"type", "length_mm", "pipe", "source"}, what);
     r.Require(ptr, "length_mm", what);
     f.length_mm = r.Length(ptr + "/length_mm");
     AddGivenDim(f, "length", f.length_mm);
   } else if (type == "elbow") {
     f.type = FittingType::kElbow;
-    r.AllowOnly(ptr, {"type", "angle_deg", "radius", "radius_mm", "toward", "pipe"}, what);
+    r.AllowOnly(ptr, {"type", "angle_deg", "radius", "radius_mm", "toward", "pipe", "source"}, what);
     r.Require(ptr, "angle_deg", what + " (45, 90 or 180)");
     f.angle_deg = r.Number(ptr + "/angle_deg");
     if (f.angle_deg != 45 && f.angle_deg != 90 && f.angle_deg != 180)
@@ -193,7 +195,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     read_toward("toward");
   } else if (type == "bend") {
     f.type = FittingType::kBend;
-    r.AllowOnly(ptr, {"type", "angle_deg", "radius_d", "radius_mm", "toward", "pipe"}, what);
+    r.AllowOnly(ptr, {"type", "angle_deg", "radius_d", "radius_mm", "toward", "pipe", "source"}, what);
     r.Require(ptr, "angle_deg", what);
     f.angle_deg = r.Number(ptr + "/angle_deg");
     if (!(f.angle_deg > 0) || f.angle_deg > 180)
@@ -222,7 +224,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     read_toward("toward");
   } else if (type == "reducer") {
     f.type = FittingType::kReducer;
-    r.AllowOnly(ptr, {"type", "kind", "to", "length_mm", "flat", "pipe"}, what);
+    r.AllowOnly(ptr, {"type", "kind", "to", "length_mm", "flat", "offset_mm", "pipe", "source"}, what);
     r.Require(ptr, "kind", what + ": \"concentric\" or \"eccentric\"");
     f.eccentric = r.Enum(ptr + "/kind", {"concentric", "eccentric"}) == "eccentric";
     r.Require(ptr, "to", what + ": the pipe after it");
@@ -247,13 +249,23 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
       r.Require(ptr, "flat", "an eccentric reducer: the side kept in line, e.g. \"-z\"");
       f.flat = r.Direction(ptr + "/flat");
       f.flat_loc = r.Loc(ptr + "/flat");
+      if (r.Has(ptr, "offset_mm")) {
+        const double o = r.Number(ptr + "/offset_mm");
+        const double lim = std::max(f.pipe.bore_radius_mm(), f.pipe_out.bore_radius_mm());
+        if (!(o >= 0) || o > lim)
+          r.Fail(ptr + "/offset_mm", Fmt(o) + " is outside the allowed range [0, " + Fmt(lim) +
+                                         "] mm (at most the larger bore radius)");
+        f.offset_mm = o;
+      }
     } else if (r.Has(ptr, "flat")) {
       r.Fail(ptr + "/flat", "\"flat\" applies only to an eccentric reducer");
+    } else if (r.Has(ptr, "offset_mm")) {
+      r.Fail(ptr + "/offset_mm", "\"offset_mm\" applies only to an eccentric reducer");
     }
   } else if (type == "tee") {
     f.type = FittingType::kTee;
     r.AllowOnly(ptr, {"type", "branch_toward", "branch", "follow", "center_to_end_mm",
-                      "outlet_mm", "pipe"},
+                      "outlet_mm", "pipe", "source"},
                 what);
     r.Require(ptr, "branch_toward", what + ": the direction of the branch");
     f.branch_toward = r.Direction(ptr + "/branch_toward");
@@ -296,7 +308,7 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     f.pipe_out = f.follow_branch ? f.branch : f.pipe;
   } else {  // cap
     f.type = FittingType::kCap;
-    r.AllowOnly(ptr, {"type", "length_mm", "pipe"}, what);
+    r.AllowOnly(ptr, {"type", "length_mm", "pipe", "source"}, what);
     if (r.Has(ptr, "length_mm")) {
       f.length_mm = r.Length(ptr + "/length_mm");
       AddGivenDim(f, "E", f.length_mm);
@@ -428,6 +440,10 @@ Network ReadNetwork(const JsonDoc& doc) {
   return net;
 }
 
-Network LoadNetwork(const std::string& path) { return ReadNetwork(JsonDoc::Load(path)); }
+Network LoadNetwork(const std::string& path) {
+  const std::string text = ReadTextFile(path);
+  if (LooksLikePcf(text)) return ImportPcf(text, path, PcfOptions{}).network;
+  return ReadNetwork(JsonDoc::Parse(text, path));
+}
 
 }  // namespace pipeclimb::network

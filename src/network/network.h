@@ -63,6 +63,9 @@ struct Fitting {
   bool eccentric = false;
   Vec3 flat = Vec3::Zero();
   SourceLoc flat_loc;
+  /// How far the centre line shifts (towards `flat` when the bore gets smaller); unset: the
+  /// difference of the bore radii. PCF imports set it from the file's end points.
+  std::optional<double> offset_mm;
   // tee
   Vec3 branch_toward = Vec3::Zero();
   SourceLoc branch_loc;
@@ -70,12 +73,14 @@ struct Fitting {
   bool follow_branch = false;
   double outlet_mm = 0;  ///< M: centre to branch end
   std::vector<DimensionUsed> dims;
+  std::string source;  ///< optional free text: where the fitting came from (e.g. "PCF line 259: BEND")
   /// Short description for tables: "90° LR elbow", "pipe", "concentric reducer 10 -> 8", ...
   std::string Describe() const;
 };
 
 struct Network {
   std::string file;
+  std::string format = "pipeclimb-network/1";  ///< or "pcf" when imported from a PCF file
   std::string name;
   std::string description;
   Pipe pipe;
@@ -89,7 +94,8 @@ struct Network {
 
 /// Validates a parsed document. Throws InputError (file, line, column, field, value, allowed).
 Network ReadNetwork(const JsonDoc& doc);
-/// Loads and validates a network file.
+/// Loads and validates a network file: pipeclimb-network/1 JSON, or a PCF file (detected by its
+/// content) imported with the default PcfOptions.
 Network LoadNetwork(const std::string& path);
 
 /// Limits for "absurd" input (documented in the README).

@@ -213,7 +213,9 @@ void Route::Build() {
         }
         // The flat side stays in line: circle centres move by (r_in - r_out) towards `flat`.
         Vec3 flat = Perpendicular(net_, f, f.flat, F.t, f.flat_loc, "flat");
-        Vec3 chord = f.length_mm * F.t + (r_in - r_out) * flat;
+        const double shift =
+            f.offset_mm ? (r_in >= r_out ? *f.offset_mm : -*f.offset_mm) : r_in - r_out;
+        Vec3 chord = f.length_mm * F.t + shift * flat;
         const Vec3 dir = chord.normalized();
         add_line(f.index, chord.norm(), r_in, r_out, &dir);
         break;
