@@ -4,6 +4,7 @@ add_executable(pipeclimb_tests
   standards/standards_test.cpp
   network/network_test.cpp
   network/route_test.cpp
+  network/pcf_test.cpp
   geometry/bore_test.cpp
   robot/robot_test.cpp
   kinematics/paths_test.cpp

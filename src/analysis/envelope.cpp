@@ -1,5 +1,8 @@
 #include "analysis/envelope.h"
 
+#include <exception>
+#include <thread>
+
 #include "kinematics/paths.h"
 
 #include <algorithm>
@@ -187,17 +190,44 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
                   const std::vector<double>& mus, double step_mm) {
   PoseSolver solver(route, robot, wall);
   const std::vector<double> stations = Stations(route, robot, step_mm);
+  // Orientations are independent (the solver is stateless; each envelope warm-starts only along
+  // its own stations): solve them on every core, combine in order, so the result does not
+  // depend on the number of threads. The CGAL mesh's lazily built search trees are not shared
+  // across threads, so a wall on the mesh runs on one.
+  std::vector<std::vector<Verdict>> per(mus.size());
+  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  if (wall.UsesMesh()) threads = 1;
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(mus.size()));
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](unsigned t) {
+    try {
+      for (size_t k = t; k < mus.size(); k += threads) {
+        OrientationEnvelope env = ComputeEnvelope(solver, stations, mus[k]);
+        per[k] = Verdicts(route, robot, env);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  if (threads <= 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    for (auto& th : pool) th.join();
+  }
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
   CheckResult r;
-  for (double mu : mus) {
-    OrientationEnvelope env = ComputeEnvelope(solver, stations, mu);
-    std::vector<Verdict> v = Verdicts(route, robot, env);
+  for (size_t k = 0; k < mus.size(); ++k) {
+    std::vector<Verdict>& v = per[k];
     if (r.worst.empty()) {
       r.worst = v;
     } else {
-      for (size_t k = 0; k < v.size(); ++k)
-        if (v[k].margin < r.worst[k].margin) r.worst[k] = v[k];
+      for (size_t i = 0; i < v.size(); ++i)
+        if (v[i].margin < r.worst[i].margin) r.worst[i] = v[i];
     }
-    r.by_orientation.emplace_back(mu, std::move(v));
+    r.by_orientation.emplace_back(mus[k], std::move(v));
   }
   return r;
 }

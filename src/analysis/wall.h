@@ -27,6 +27,8 @@ class WallModel {
   static bool IsAnalytic(const network::Fitting& f);
   /// Does the route need the mesh in this mode?
   static bool NeedsMesh(const network::Route& route, WallMode mode);
+  /// Does this model query the mesh (so it must stay on one thread)?
+  bool UsesMesh() const { return bore_ != nullptr && NeedsMesh(route_, mode_); }
 
   /// Distance from `a` along unit `u` to the wall; `s` is the route position of `a` (it picks the
   /// fitting). +infinity when the ray meets no wall (an opening).

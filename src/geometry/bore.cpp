@@ -271,10 +271,10 @@ struct Bore::Impl {
           s.Strip(prev, ring, i);
           prev = ring;
         }
-        // Ellipse x = r cos(psi), z = a sin(psi); steps keep the sagitta within half the
-        // tolerance at the tightest curvature radius (a^2 / r).
-        double rho_min = a * a / r;
-        double dpsi = 2 * std::acos(std::max(-1.0, 1 - 0.5 * options.tolerance_mm / rho_min));
+        // Ellipse x = r cos(psi), z = a sin(psi). A step dpsi has sagitta
+        // r a dpsi^2 / (8 sqrt(r^2 sin^2 + a^2 cos^2)), largest at the rim (r dpsi^2 / 8): keep
+        // that within half the tolerance.
+        double dpsi = std::sqrt(4 * options.tolerance_mm / r);
         int q = std::max(3, static_cast<int>(std::ceil(0.5 * M_PI / std::min(dpsi, 0.5))));
         for (int j = 1; j < q; ++j) {
           double psi = 0.5 * M_PI * j / q;

@@ -442,7 +442,10 @@ Network ReadNetwork(const JsonDoc& doc) {
 
 Network LoadNetwork(const std::string& path) {
   const std::string text = ReadTextFile(path);
-  if (LooksLikePcf(text)) return ImportPcf(text, path, PcfOptions{}).network;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  // PCF by content; a .pcf that is not a piping file gets the PCF reader's "not a PCF" error.
+  if (LooksLikePcf(text) || ext == ".pcf") return ImportPcf(text, path, PcfOptions{}).network;
   return ReadNetwork(JsonDoc::Parse(text, path));
 }
 

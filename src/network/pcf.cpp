@@ -18,7 +18,7 @@
 namespace pipeclimb::network {
 namespace {
 
-using json = nlohmann::json;
+using json = nlohmann::ordered_json;
 
 std::string Num(double v, int decimals = 2) {
   std::ostringstream os;
@@ -180,6 +180,7 @@ struct Pipeline {
 
 struct Parsed {
   double coord_scale = 1.0;  // to mm
+  std::vector<int> first_col;  // by line number: the column of the line's first token
   bool bore_inch = false;
   std::vector<Pipeline> pipelines;
   std::vector<Component> comps;
@@ -227,6 +228,8 @@ class Parser {
 
   Parsed Run() {
     Parsed out;
+    out.first_col.assign(lines_.empty() ? 1 : lines_.back().no + 1, 1);
+    for (const Line& l : lines_) out.first_col[l.no] = l.toks.front().col;
     bool have_bore_units = false, have_coord_units = false, in_materials = false;
     std::map<std::string, int> unknown_kw;  // keyword -> first line
     for (size_t i = 0; i < lines_.size(); ++i) {
@@ -301,7 +304,10 @@ class Parser {
  private:
   [[noreturn]] void Fail(const Line& l, size_t tok, const std::string& field,
                          const std::string& msg) const {
-    int col = tok < l.toks.size() ? l.toks[tok].col : (l.toks.empty() ? 1 : l.toks.back().col);
+    int col = tok < l.toks.size() ? l.toks[tok].col
+                                  : (l.toks.empty() ? 1
+                                                    : l.toks.back().col +
+                                                          static_cast<int>(l.toks.back().s.size()) + 1);
     throw InputError(file_, {l.no, col}, field, msg);
   }
 
@@ -708,6 +714,11 @@ class Importer {
 
  private:
   Component& C(int i) { return parsed_.comps[i]; }
+  // A line of the file as a location: its first token's column.
+  SourceLoc At(int line) const {
+    const auto& fc = parsed_.first_col;
+    return {line, line > 0 && line < static_cast<int>(fc.size()) ? fc[line] : 1};
+  }
   const Port& P(const Step& s, int port) { return C(s.comp).ports[port]; }
 
   void CheckSchedule() {
@@ -759,7 +770,7 @@ class Importer {
                          "\"" + opt_.pipeline + "\" is not a PIPELINE-REFERENCE in " + file_ +
                              " (allowed: " + (names.empty() ? "none" : names) + ", or all)");
     } else if (pl.size() > 1) {
-      warnings_.push_back({file_, {pl[0].line, 1}, "PIPELINE-REFERENCE",
+      warnings_.push_back({file_, At(pl[0].line), "PIPELINE-REFERENCE",
                            "the file holds " + std::to_string(pl.size()) + " pipelines (" + names +
                                "); imported the first, \"" + pl[0].name +
                                "\" (choose with --pipeline NAME, or --pipeline all)"});
@@ -771,7 +782,7 @@ class Importer {
     }
     pipeline_name_ = chosen == -1 ? "all" : (pl.empty() ? "(unnamed)" : pl[chosen].name);
     if (selected_.empty())
-      throw InputError(file_, {pl.empty() ? 0 : pl[std::max(chosen, 0)].line, 1}, "PIPELINE-REFERENCE",
+      throw InputError(file_, At(pl.empty() ? 0 : pl[std::max(chosen, 0)].line), "PIPELINE-REFERENCE",
                        "pipeline \"" + pipeline_name_ + "\" has no piping components (PIPE, ELBOW, "
                        "TEE, ...); nothing to route");
   }
@@ -929,7 +940,7 @@ class Importer {
       if (next < 0) {  // an open end
         w.clean_end = true;
         if (step_line)
-          w.notes.push_back({file_, {c.ports[out].line, 1}, c.keyword,
+          w.notes.push_back({file_, At(c.ports[out].line), c.keyword,
                              "the bore steps without a reducer here (into the component at line " +
                                  std::to_string(step_line) + "); the route ends here"});
         break;
@@ -938,20 +949,20 @@ class Importer {
       if (node.ports.size() > 2) {
         std::string lines;
         for (auto [cj, k] : node.ports) lines += (lines.empty() ? "" : ", ") + std::to_string(C(cj).line);
-        w.notes.push_back({file_, {at_line, 1}, c.keyword,
+        w.notes.push_back({file_, At(at_line), c.keyword,
                            std::to_string(node.ports.size()) +
                                " components meet at this end point without a tee (lines " + lines +
                                "); the route takes the one most in line"});
       }
       if (best < kInLine) {
-        w.notes.push_back({file_, {at_line, 1}, c.keyword,
+        w.notes.push_back({file_, At(at_line), c.keyword,
                            "the line turns " + Num(std::acos(std::clamp(best, -1.0, 1.0)) * 180 / M_PI, 1) +
                                "° at this end point without a bend (into the " + C(next).keyword +
                                " at line " + std::to_string(C(next).line) + "); the route ends here"});
         break;
       }
       if (visited[next]) {
-        w.notes.push_back({file_, {C(next).line, 1}, "route",
+        w.notes.push_back({file_, At(C(next).line), "route",
                            "the route comes back to the component at this line (a loop); it stops there"});
         break;
       }
@@ -965,7 +976,7 @@ class Importer {
   std::vector<Step> ChooseRoute() {
     if (open_nodes_.empty()) {
       int line = parsed_.comps[selected_.front()].line;
-      throw InputError(file_, {line, 1}, "route",
+      throw InputError(file_, At(line), "route",
                        "pipeline \"" + pipeline_name_ + "\" has no open end to start from (every end "
                        "is capped or joined; " + std::to_string(graph_.nodes.size()) + " joints)");
     }
@@ -1004,7 +1015,7 @@ class Importer {
     bool any_length = false;
     for (const auto& s : best->path) any_length = any_length || StepLength(s) > 0;
     if (!any_length)
-      throw InputError(file_, {C(best->path.front().comp).line, 1}, "route",
+      throw InputError(file_, At(C(best->path.front().comp).line), "route",
                        "the route from this line has no length");
     return best->path;
   }
@@ -1070,12 +1081,12 @@ class Importer {
       const double R = 0.5 * (la + lb) / std::tan(0.5 * deg * M_PI / 180);
       const bool fitting = c.keyword == "ELBOW" || c.keyword == "BEND";
       if (fitting && std::abs(la - lb) > 0.01 + 1e-3 * std::max(la, lb))
-        warnings_.push_back({file_, {c.centre_line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.centre_line), c.keyword,
                              "its legs from the CENTRE-POINT differ (" + Num(la, 2) + " and " + Num(lb, 2) +
                                  " mm); the radius uses their mean"});
       if (c.angle && std::abs(*c.angle / 100.0 - deg) > 0.5) {
         const bool included = std::abs(*c.angle / 100.0 - (180 - deg)) <= 0.5;
-        warnings_.push_back({file_, {c.angle_line, 1}, "ANGLE",
+        warnings_.push_back({file_, At(c.angle_line), "ANGLE",
                              Num(*c.angle, 0) + " (" + Num(*c.angle / 100.0, 2) + "°) disagrees with the " +
                                  c.keyword + " at line " + std::to_string(c.line) +
                                  ": its END-POINT/CENTRE-POINT geometry gives a " + Num(deg, 2) +
@@ -1086,7 +1097,7 @@ class Importer {
                                  "; the geometry is used"});
       }
       if (c.bend_radius && std::abs(*c.bend_radius - R) > std::max(1.0, 0.01 * R))
-        warnings_.push_back({file_, {c.bend_radius_line, 1}, "BEND-RADIUS",
+        warnings_.push_back({file_, At(c.bend_radius_line), "BEND-RADIUS",
                              Num(*c.bend_radius, 2) + " mm disagrees with the " + c.keyword + " at line " +
                                  std::to_string(c.line) + ": its geometry gives R = " + Num(R, 2) +
                                  " mm for " + Num(deg, 2) + "°; the geometry is used"});
@@ -1104,7 +1115,7 @@ class Importer {
     for (int n : route_nodes) {
       const Node& node = graph_.nodes[n];
       if (node.gap > 0.01)
-        warnings_.push_back({file_, {node.gap_line, 1}, "END-POINT",
+        warnings_.push_back({file_, At(node.gap_line), "END-POINT",
                              "a gap of " + Num(node.gap, 3) + " mm to the neighbouring component's end "
                              "(joined: within --tolerance-mm " + Num(opt_.tolerance_mm, 3) + ")"});
     }
@@ -1114,7 +1125,7 @@ class Importer {
         double d = (ends_[i].point_mm - ends_[j].point_mm).norm();
         if (d < 1e-9) continue;  // one joint: a bore step, reported on the route
         if (d < 10 * opt_.tolerance_mm)
-          warnings_.push_back({file_, {ends_[i].line, 1}, "END-POINT",
+          warnings_.push_back({file_, At(ends_[i].line), "END-POINT",
                                "open end " + Num(d, 3) + " mm from the open end at line " +
                                    std::to_string(ends_[j].line) + ": not joined (beyond --tolerance-mm " +
                                    Num(opt_.tolerance_mm, 3) + ")"});
@@ -1145,7 +1156,7 @@ class Importer {
       std::sort(group.begin(), group.end());
       ++groups;
       int first = C(group.front()).line, last = C(group.back()).line;
-      warnings_.push_back({file_, {first, 1}, C(group.front()).keyword,
+      warnings_.push_back({file_, At(first), C(group.front()).keyword,
                            std::to_string(group.size()) + " component(s) off the route (lines " +
                                std::to_string(first) + (last != first ? "-" + std::to_string(last) : "") +
                                "); pick another route with --start or --branch"});
@@ -1209,7 +1220,7 @@ class Importer {
       p_ -= t * d_;
     }
     if (delta - t > 0.01)
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            why + "; " + Num(delta - t, 2) + " mm more than the straight before it, so "
                            "the route runs that much beyond the file's points"});
   }
@@ -1237,13 +1248,13 @@ class Importer {
       if (start < cursor) start = cursor;
       if (start + 2 * c > pend_len_) start = pend_len_ - 2 * c;
       if (start < cursor - 1e-9) {
-        warnings_.push_back({file_, {o.line, 1}, "OLET",
+        warnings_.push_back({file_, At(o.line), "OLET",
                              "no room for its opening on the straight (" + Num(pend_len_, 1) +
                                  " mm, next to another opening or a fitting); not modelled"});
         continue;
       }
       if (std::abs(start + c - o.pos) > 0.5)
-        warnings_.push_back({file_, {o.line, 1}, "OLET",
+        warnings_.push_back({file_, At(o.line), "OLET",
                              "its opening is moved " + Num(start + c - o.pos, 1) +
                                  " mm along the pipe to fit on the straight"});
       pipe_piece(start - cursor);
@@ -1288,7 +1299,7 @@ class Importer {
       }
       if (host < 0) {
         if (o.end_count == 0)
-          warnings_.push_back({file_, {o.line, 1}, "OLET",
+          warnings_.push_back({file_, At(o.line), "OLET",
                                "its CENTRE-POINT is on no straight of the route; its branch opening is "
                                "off the route"});
         continue;
@@ -1331,7 +1342,7 @@ class Importer {
           break;
         case Role::kReducer:
           if (std::abs(pin.id_mm - pout.id_mm) <= 1e-6) {
-            warnings_.push_back({file_, {c.line, 1}, c.keyword,
+            warnings_.push_back({file_, At(c.line), c.keyword,
                                  "both ends have the same bore; read as a straight"});
             EmitStraight(c, pin, target, si);
           } else {
@@ -1363,7 +1374,7 @@ class Importer {
       const double R = 6 * pipe.bore_r();
       const double T = R * std::tan(0.5 * kink);
       const Vec3 u = v.normalized();
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "the line kinks " + Num(kink * 180 / M_PI, 2) + "° where it starts, without a "
                            "fitting; modelled as a bend of R = " + Num(R, 1) + " mm (3 x bore)"});
       const Vec3 corner = p_;
@@ -1382,12 +1393,12 @@ class Importer {
     double L = v.dot(d_);
     double lateral = (v - L * d_).norm();
     if (lateral > std::max(opt_.tolerance_mm, 0.5) && c.keyword != "WELD")
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "ends " + Num(lateral, 2) + " mm off the route's axis (the file's line "
                            "turns " + Num(std::atan2(lateral, std::max(L, 1e-9)) * 180 / M_PI, 2) +
                            "° here without a bend); the route goes straight on"});
     if (L < -opt_.tolerance_mm)
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "lies " + Num(-L, 2) + " mm behind the route's end (the fitting before it "
                            "needed more room); skipped"});
     double Lu = std::max(L, 0.0);
@@ -1399,12 +1410,12 @@ class Importer {
         Vec3 toward = o.ports.back().p - *o.centre;
         Vec3 perp = toward - toward.dot(d_) * d_;
         if (perp.norm() < 1e-6) {
-          warnings_.push_back({file_, {o.line, 1}, "OLET", "its branch runs along the pipe; not modelled"});
+          warnings_.push_back({file_, At(o.line), "OLET", "its branch runs along the pipe; not modelled"});
           continue;
         }
         double ang = std::acos(std::clamp(toward.normalized().dot(d_), -1.0, 1.0)) * 180 / M_PI;
         if (std::abs(ang - 90) > 5)
-          warnings_.push_back({file_, {o.line, 1}, "OLET",
+          warnings_.push_back({file_, At(o.line), "OLET",
                                "branch at " + Num(ang, 1) + "° to the pipe, modelled as perpendicular"});
         Opening op;
         op.pos = (*o.centre - pend_p0_).dot(d_);
@@ -1413,7 +1424,7 @@ class Importer {
         op.pipe = bores_->For(o, o.ports.back());
         op.line = o.line;
         if (op.pipe.id_mm > pend_pipe_.id_mm) {
-          warnings_.push_back({file_, {o.line, 1}, "OLET",
+          warnings_.push_back({file_, At(o.line), "OLET",
                                "branch bore larger than the pipe's; modelled with the pipe's bore"});
           op.pipe = pend_pipe_;
         }
@@ -1427,7 +1438,7 @@ class Importer {
     Vec3 v = target - p_;
     double L = v.dot(d_);
     if (L < 1.0) {
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "is " + Num(L, 2) + " mm long along the route; modelled 1 mm long"});
       L = 1.0;
     }
@@ -1439,7 +1450,7 @@ class Importer {
     if (ecc && lateral.norm() > 0.5 && std::abs(dr) > 1e-6) {
       Vec3 flat = (dr > 0 ? 1.0 : -1.0) * lateral.normalized();
       if (c.flat && c.flat->dot(flat) < 0.5)
-        warnings_.push_back({file_, {c.flat_line, 1}, "FLAT-DIRECTION",
+        warnings_.push_back({file_, At(c.flat_line), "FLAT-DIRECTION",
                              c.flat_text + " disagrees with the end points (their offset keeps the " +
                                  "side towards " + Num(flat.x(), 2) + "," + Num(flat.y(), 2) + "," +
                                  Num(flat.z(), 2) + " in line); the end points are used"});
@@ -1450,7 +1461,7 @@ class Importer {
       p_ += L * d_ + (dr > 0 ? off : -off) * flat;
     } else {
       if (ecc)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "its END-POINTs are on one axis (no offset)" +
                                  std::string(c.flat ? " though FLAT-DIRECTION says " + c.flat_text : "") +
                                  "; modelled as concentric, following the end points"});
@@ -1472,7 +1483,7 @@ class Importer {
     const double theta = std::acos(std::clamp(d_.dot(bh), -1.0, 1.0));
     const double deg = theta * 180 / M_PI, deg_geom = theta_geom * 180 / M_PI;
     if (std::abs(deg - deg_geom) > 0.5)
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "the route arrives at " + Num(std::abs(deg - deg_geom), 2) +
                                "° to its first leg (END-POINT to CENTRE-POINT); it turns " + Num(deg, 2) +
                                "° onto its second leg instead of the " + Num(deg_geom, 2) + "° its points give"});
@@ -1481,12 +1492,12 @@ class Importer {
     std::string src = Src(c);
     if (R < rmin) {
       if (!sharp_ok)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "radius " + Num(R, 2) + " mm is not larger than the bore radius " +
                                  Num(pipe.bore_r(), 2) + " mm; modelled with R = " + Num(rmin, 2) +
                                  " mm (1.01 x bore radius)"});
       else
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              what + " turns " + Num(deg, 1) + "° at its CENTRE-POINT (a mitre, R = " +
                                  Num(R, 1) + " mm); modelled as a bend of R = " + Num(rmin, 2) +
                                  " mm (1.01 x bore radius), the tightest the model bends; no tracked robot "
@@ -1522,10 +1533,10 @@ class Importer {
     if (a.norm() < 1e-6 || b.norm() < 1e-6 || a.normalized().dot(b.normalized()) < -0.99999) {
       // End points in line with the centre: no turn (e.g. a valve written as a BEND).
       if (a.norm() >= 1e-6 && b.norm() >= 1e-6)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "its END-POINTs are in line with its CENTRE-POINT (no turn); read as a straight"});
       else
-        warnings_.push_back({file_, {c.centre_line, 1}, "CENTRE-POINT",
+        warnings_.push_back({file_, At(c.centre_line), "CENTRE-POINT",
                              "coincides with an END-POINT of the " + c.keyword + "; read as a straight"});
       if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
         EmitReducer(c, pin, pout, target, s);
@@ -1534,15 +1545,15 @@ class Importer {
       return;
     }
     if (a.normalized().dot(b.normalized()) > 0.99999)
-      throw InputError(file_, {c.centre_line, 1}, "CENTRE-POINT",
+      throw InputError(file_, At(c.centre_line), "CENTRE-POINT",
                        "both END-POINTs of the " + c.keyword + " at line " + std::to_string(c.line) +
                            " lie on one side of it: a 180° turn cannot be written with a corner");
     if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "its ends have different bores; modelled with the inlet's bore"});
     const bool sharp = c.keyword == "VALVE-ANGLE" || c.keyword == "INSTRUMENT-ANGLE";
     if (sharp)
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "an angle valve: modelled as a bend through its CENTRE-POINT (its body turns "
                            "sharply inside)"});
     EmitBend(c, pin, *c.centre, a, b, sharp, "the angle valve's body");
@@ -1554,7 +1565,7 @@ class Importer {
     const Vec3 cp = *c.centre;
     Vec3 a = c.ports[s.in].p - cp, b = c.ports[s.out].p - cp;
     if (a.norm() < 1e-6 || b.norm() < 1e-6)
-      throw InputError(file_, {c.centre_line, 1}, "CENTRE-POINT",
+      throw InputError(file_, At(c.centre_line), "CENTRE-POINT",
                        "coincides with a port of the " + c.keyword + " at line " + std::to_string(c.line));
     const Vec3 bh = b.normalized();
     const double turn = std::acos(std::clamp(d_.dot(bh), -1.0, 1.0)) * 180 / M_PI;
@@ -1571,28 +1582,28 @@ class Importer {
       Vec3 tow = c.ports[k].p - cp;
       Vec3 perp = tow - tow.dot(d_) * d_;
       if (perp.norm() < 1e-6) {
-        warnings_.push_back({file_, {c.line, 1}, c.keyword, "its branch runs along the run; read as a straight"});
+        warnings_.push_back({file_, At(c.line), c.keyword, "its branch runs along the run; read as a straight"});
         EmitStraight(c, pin, c.ports[s.out].p, static_cast<size_t>(-1));
         return;
       }
       double ang = std::acos(std::clamp(tow.normalized().dot(d_), -1.0, 1.0)) * 180 / M_PI;
       if (std::abs(ang - 90) > 5)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "its branch leaves at " + Num(ang, 1) + "° to the run; modelled as perpendicular"});
       if (others.size() > 1)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              std::to_string(others.size()) + " branches; the largest is modelled as the opening"});
       if (c.keyword != "TEE" && c.keyword != "TEE-SET-ON" && c.keyword != "TEE-STUB" && c.keyword != "CROSS")
-        warnings_.push_back({file_, {c.line, 1}, c.keyword, "read as a tee on the run (straight through)"});
+        warnings_.push_back({file_, At(c.line), c.keyword, "read as a tee on the run (straight through)"});
       if (pb.id_mm > pin.id_mm) {
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "the route runs through its smaller bore; the branch opening is modelled with the run's bore"});
         pb = pin;
       }
       double C = std::min(a.norm(), b.norm());
       std::string src = Src(c);
       if (C < pb.bore_r()) {
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "its run is " + Num(a.norm() + b.norm(), 1) + " mm long, shorter than its branch bore (" +
                                  Num(2 * pb.bore_r(), 1) + " mm); modelled with centre-to-end " +
                                  Num(pb.bore_r(), 1) + " mm (the pipes either side are shortened)"});
@@ -1616,14 +1627,14 @@ class Importer {
       AddFitting(std::move(f), c.line, src);
       p_ += 2 * C * d_;
       if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
-        warnings_.push_back({file_, {c.line, 1}, c.keyword, "its run ends have different bores; modelled with the inlet's"});
+        warnings_.push_back({file_, At(c.line), c.keyword, "its run ends have different bores; modelled with the inlet's"});
       return;
     }
     if (std::abs(turn - 90) <= 10) {
       // Into the branch (or out of it): a tee followed into its branch.
       PipeSpec pb = pout;
       if (pb.id_mm > pin.id_mm + 1e-9) {
-        warnings_.push_back({file_, {c.line, 1}, c.keyword,
+        warnings_.push_back({file_, At(c.line), c.keyword,
                              "the route turns from a smaller into a larger bore; the turn is modelled with the "
                              "smaller bore"});
         pb = pin;
@@ -1650,7 +1661,7 @@ class Importer {
     }
     EmitBend(c, pin, cp, a, b, true, "the " + c.keyword + "'s way from " + c.ports[s.in].name + " to " + c.ports[s.out].name);
     if (!others.empty())
-      warnings_.push_back({file_, {c.line, 1}, c.keyword,
+      warnings_.push_back({file_, At(c.line), c.keyword,
                            "the opening of its other port(s) at the turn is not modelled"});
   }
 
@@ -1706,7 +1717,7 @@ class Importer {
     out.end_line = C(path.back().comp).line;
     out.route_length_estimate_mm = route_length_;
     if (fittings_.empty())
-      throw InputError(file_, {out.start_line, 1}, "route", "the route has no length");
+      throw InputError(file_, At(out.start_line), "route", "the route has no length");
 
     const std::string stem = std::filesystem::path(file_).filename().string();
     json doc;
@@ -1742,20 +1753,20 @@ class Importer {
     try {
       net = ReadNetwork(JsonDoc::Parse(doc.dump(), file_));
     } catch (const InputError& e) {
-      throw InputError(file_, {line_of(e.field()), 1}, e.field(),
+      throw InputError(file_, At(line_of(e.field())), e.field(),
                        e.message() + " (in the route imported from this PCF)");
     }
     net.file = file_;
     net.format = "pcf";
     for (size_t i = 0; i < net.fittings.size(); ++i) {
-      net.fittings[i].loc = {lines[i], 1};
-      net.fittings[i].toward_loc = net.fittings[i].branch_loc = net.fittings[i].flat_loc = {lines[i], 1};
+      net.fittings[i].loc = At(lines[i]);
+      net.fittings[i].toward_loc = net.fittings[i].branch_loc = net.fittings[i].flat_loc = At(lines[i]);
     }
-    net.start_loc = {out.start_line, 1};
+    net.start_loc = At(out.start_line);
     std::vector<Warning> ws = warnings_;
     for (auto w : net.warnings) {
       w.file = file_;
-      w.loc = {line_of(w.field), 1};
+      w.loc = At(line_of(w.field));
       ws.push_back(w);
     }
     net.warnings = ws;
@@ -1769,7 +1780,7 @@ class Importer {
       }
     }
     if (out.max_deviation_mm > std::max(1.0, opt_.tolerance_mm))
-      net.warnings.push_back({file_, {out.max_deviation_line, 1}, "route",
+      net.warnings.push_back({file_, At(out.max_deviation_line), "route",
                               "the route passes " + Num(out.max_deviation_mm, 2) +
                                   " mm from this end point of the file (the largest deviation; see the "
                                   "warnings above for why)"});

@@ -51,7 +51,7 @@ struct PcfRoute {
 };
 
 struct PcfImport {
-  nlohmann::json document;             ///< the route as a pipeclimb-network/1 document
+  nlohmann::ordered_json document;            ///< the route as a pipeclimb-network/1 document
   Network network;                     ///< the same, validated, with PCF line numbers as locations
   std::vector<std::pair<std::string, int>> pipelines;  ///< name and line of each PIPELINE-REFERENCE
   std::string pipeline;                ///< the pipeline imported ("all" for every one)

@@ -89,6 +89,7 @@ struct DiskSample {
   Vec3 p, n;
   double r_outer, r_bore;
   int fitting;
+  double s;  // arc length (a branch stub: its tee's centre)
 };
 
 // Cross-section disks along the whole route, including tee branch stubs.
@@ -107,7 +108,7 @@ std::vector<DiskSample> SampleDisks(const Route& route) {
       double w = seg.length > 0 ? u / seg.length : 0;
       double ro = (1 - w) * f.pipe.outer_radius_mm() + w * f.pipe_out.outer_radius_mm();
       if (f.type == FittingType::kTee) ro = f.pipe.outer_radius_mm();
-      out.push_back({pose.p, pose.f.t, ro, pose.bore_radius, seg.fitting});
+      out.push_back({pose.p, pose.f.t, ro, pose.bore_radius, seg.fitting, seg.s0 + u});
     }
   }
   for (const auto& g : route.fittings()) {
@@ -118,7 +119,7 @@ std::vector<DiskSample> SampleDisks(const Route& route) {
     for (int i = 0; i <= n; ++i) {
       double d = d0 + (f.outlet_mm - d0) * i / n;
       out.push_back({g.tee_center + d * g.branch_dir, g.branch_dir, f.branch.outer_radius_mm(),
-                     f.branch.bore_radius_mm(), g.index});
+                     f.branch.bore_radius_mm(), g.index, g.s0 + f.length_mm});
     }
   }
   return out;
@@ -333,6 +334,9 @@ void Route::CheckSelfIntersection() const {
           for (int j : it->second) {
             const DiskSample& b = disks[j];
             if (std::abs(a.fitting - b.fitting) < 2) continue;
+            // Cross-sections this close along the route touch at any sharp turn (a tee's
+            // branch, a mitre): a tube cannot run into itself within a quarter turn of its radii.
+            if (std::abs(a.s - b.s) < 0.5 * M_PI * (a.r_outer + b.r_outer)) continue;
             if ((a.p - b.p).norm() >= a.r_outer + b.r_outer) continue;
             if (!DisksIntersect(a.p, a.n, a.r_outer - 1e-6, b.p, b.n, b.r_outer - 1e-6)) continue;
             const Fitting& fa = net_.fittings[std::max(a.fitting, b.fitting)];

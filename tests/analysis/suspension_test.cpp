@@ -161,3 +161,111 @@ TEST_CASE("Cascade climbing capacity is two thirds of the 3-OOD's for equal norm
   p.modules[1].normal_n = 0;  // an open differential passes no torque when one output spins
   CHECK(Capacity(robot::DefaultRobot(), p).ood3 == 0);
 }
+
+TEST_CASE("Analytic reducers, run tees and caps agree with the mesh", "[analysis][wall]") {
+  // NPS 10 -> 8 concentric, 8 -> 10 eccentric (flat down, and with the PCF-style offset), an
+  // equal tee and a reducing tee followed on their runs.
+  Route route = pipeclimb::testing::BuildRoute(pipeclimb::testing::NetworkJson(R"([
+    {"type": "pipe", "length_mm": 600},
+    {"type": "reducer", "kind": "concentric", "to": {"nps": "8", "schedule": "40"}},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "reducer", "kind": "eccentric", "to": {"nps": "10", "schedule": "40"}, "flat": "-x"},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "tee", "branch_toward": "+y"},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "tee", "branch_toward": [1, 1, 0], "branch": {"nps": "4", "schedule": "40"}},
+    {"type": "pipe", "length_mm": 400},
+    {"type": "reducer", "kind": "eccentric", "to": {"nps": "8", "schedule": "40"}, "flat": "+y", "offset_mm": 27},
+    {"type": "pipe", "length_mm": 600},
+    {"type": "cap"}])"));
+  const double tol = 0.2;
+  geometry::Bore bore(route, {tol});
+  REQUIRE_FALSE(WallModel::NeedsMesh(route, WallMode::kAuto));
+  WallModel analytic(route, nullptr, WallMode::kAuto);
+  WallModel mesh(route, &bore, WallMode::kMesh);
+  int n = 0, near_rim = 0, bad = 0, clear_checked = 0;
+  double worst = 0;
+  for (double s = 100; s < route.length() - 40; s += 13.7) {
+    network::Pose pose = route.At(s);
+    const int fi = route.segments()[route.SegmentAt(s)].fitting;
+    const auto& f = route.network().fittings[fi];
+    for (int k = 0; k < 24; ++k) {
+      double a = 2 * M_PI * k / 24 + 0.1;
+      for (double tilt : {0.0, 0.35}) {
+        Vec3 dir = (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2 + tilt * pose.f.t).normalized();
+        Vec3 from = pose.p + 2.0 * pose.f.e2;
+        double da = analytic.Ray(from, dir, s), dm = mesh.Ray(from, dir, s);
+        ++n;
+        // The mesh's chords are within tol of the wall along its normal; along an oblique ray the
+        // gap grows as 1 / cos(incidence). The wall normal at the hit: radial from the branch axis
+        // on a branch's wall, else from the pipe axis. Rays that graze the rim of a branch
+        // opening may pass between the mesh's chords: counted apart.
+        Vec3 normal = Vec3::Zero();
+        bool rim = false, head = false;
+        if (std::isfinite(da)) {
+          const Vec3 hit = from + da * dir;
+          for (const auto& g : route.fittings()) {
+            const auto& tf = route.network().fittings[g.index];
+            if (tf.type != network::FittingType::kTee) continue;
+            const Vec3 v = hit - g.tee_center;
+            const double along = v.dot(g.branch_dir);
+            const Vec3 radial = v - along * g.branch_dir;
+            const double r_run = route.joints()[g.index].bore_radius;
+            if (along > 0 && std::abs(radial.norm() - tf.branch.bore_radius_mm()) < 0.5 && along > 0.5 * r_run)
+              normal = radial.normalized();
+            const double run_h = v.dot(g.run_dir);
+            if (std::abs(radial.norm() - tf.branch.bore_radius_mm()) < 3 && std::abs(along - std::sqrt(std::max(0.0, r_run * r_run - run_h * run_h))) < 3)
+              rim = true;
+          }
+          const auto& cap = route.fittings().back();
+          const double rc = route.joints()[cap.index].bore_radius, Ac = 0.5 * rc;
+          const network::Joint& cj = route.joints()[cap.index];
+          const Vec3 head0 = cj.p + (route.network().fittings[cap.index].length_mm - Ac) * cj.f.t;
+          const Vec3 vh = hit - head0;
+          const double hz = vh.dot(cj.f.t);
+          if (hz > 0 && normal.isZero()) {
+            normal = (hz / (Ac * Ac) * cj.f.t + (vh - hz * cj.f.t) / (rc * rc)).normalized();
+            head = true;
+          }
+          if (normal.isZero()) {
+            network::Pose hp = route.At(s);
+            Vec3 v = hit - hp.p;
+            normal = (v - v.dot(hp.f.t) * hp.f.t).normalized();
+          }
+        }
+        // On the cap's head two tessellations add up: the rings' chords and the profile's.
+        const double allowed = (head ? 1.5 : 1.0) * tol / std::max(std::abs(normal.dot(dir)), 0.05);
+        if (std::isfinite(da) != std::isfinite(dm) || (std::isfinite(da) && std::abs(da - dm) > allowed)) {
+          if (rim) ++near_rim;
+          else {
+            ++bad;
+            worst = std::max(worst, std::abs(da - dm) / allowed);
+            WARN("ray s " << s << " fitting " << fi << " angle " << a << " tilt " << tilt << ": analytic " << da << " mesh " << dm << " allowed " << allowed);
+          }
+        }
+        if (!std::isfinite(da)) continue;
+        Vec3 q = from + 0.5 * da * dir;
+        const double ca = analytic.Clearance(q, s), cm = mesh.Clearance(q, s);
+        INFO("clearance at s " << s << " fitting " << fi << " (" << network::ToString(f.type) << ") angle " << a << " tilt " << tilt);
+        CHECK(ca <= cm + tol);  // never more clearance than there is
+        // Equal where the walls are exact (no eccentric reducer or cap head within reach, where
+        // the model takes a lower bound).
+        bool ecc_near = false;
+        for (const auto& g : route.fittings())
+          if ((route.network().fittings[g.index].eccentric ||
+               route.network().fittings[g.index].type == network::FittingType::kCap) &&
+              s > g.s0 - 2 * route.joints()[g.index].bore_radius && s < g.s1 + 2 * route.joints()[g.index].bore_radius)
+            ecc_near = true;
+        if (!ecc_near && (f.type == network::FittingType::kPipe || (f.type == network::FittingType::kReducer && !f.eccentric))) {
+          CHECK(std::abs(ca - cm) <= tol);
+          ++clear_checked;
+        }
+      }
+    }
+  }
+  CHECK(bad == 0);
+  CHECK(worst <= 1.0);
+  CHECK(near_rim < n / 100);
+  CHECK(n > 5000);
+  CHECK(clear_checked > 1000);
+}

@@ -383,6 +383,70 @@ run render "$NET" --what pictures --out "$d/r"
 expect_err render_bad_what 2 '--what: "pictures" is not allowed'
 
 # ---------------------------------------------------------------------------------------------
+# 4b. PCF import: the import command, .pcf straight into other commands, option errors.
+# ---------------------------------------------------------------------------------------------
+PCF=tests/pcf/elbow-planes.pcf
+d=$(fresh_dir "import-ok")
+run import "$PCF" -o "$d/net.json"
+if [ "$RC" -ne 0 ]; then fail import_writes_network "$(rc_why 0); stderr: $(short "$(stderr_flat)")"
+elif [ "$(dir_junk "$d")" != "net.json" ]; then fail import_writes_network "unexpected files: [$(dir_junk "$d")]"
+elif ! stderr_matches 'route from line 7 to line 78 .* as 15 fittings'; then fail import_writes_network "summary: $(short "$(stderr_flat)")"
+else
+  cp "$d/net.json" "$TMP/imported.json"
+  run info "$TMP/imported.json" --json
+  if [ "$RC" -ne 0 ]; then fail import_writes_network "info on the written file: $(rc_why 0)"
+  else ok import_writes_network; fi
+fi
+run import "$PCF"
+if [ "$RC" -ne 0 ] || ! head -c 200 "$OUT" | grep -q '"format": "pipeclimb-network/1"'; then
+  fail import_to_stdout "$(rc_why 0); stdout: $(short "$(head -c 200 "$OUT" | tr '\n' ' ')")"
+else ok import_to_stdout; fi
+run import "$PCF" --list
+if [ "$RC" -ne 0 ] || ! grep -q '^open ends of pipeline PLANES-1' "$OUT"; then fail import_list "$(rc_why 0)"
+else ok import_list; fi
+for cmd in info paths check envelope; do
+  run "$cmd" "$PCF" --mu 0
+  [ "$cmd" = info ] && run info "$PCF"
+  if [ "$RC" -ne 0 ]; then fail "pcf_direct_$cmd" "$(rc_why 0); stderr: $(short "$(stderr_flat)")"; else ok "pcf_direct_$cmd"; fi
+done
+run import "$PCF" -o "$TMP/no-such-dir/net.json"
+expect_err import_unwritable_output 3 'no-such-dir/net\.json'
+run import tests/pcf/latin1-two-pipelines.pcf --pipeline LINE-C
+expect_err import_unknown_pipeline 2 '--pipeline: "LINE-C" is not a PIPELINE-REFERENCE .*"LINE-A", "LINE-B", or all'
+run import "$PCF" --start 9999
+expect_err import_start_not_an_end 2 '--start: 9999 is not the line of an open end .*allowed: '
+run import "$PCF" --start 1,2,x
+expect_err import_start_garbage 2 '--start: "1,2,x" is neither a line number nor x,y,z'
+run import "$PCF" --branch twelve
+expect_err import_branch_garbage 2 '--branch: "twelve" is not LINE or LINE:PORT'
+run import tests/pcf/tee-reducer.pcf --branch 25:end9
+expect_err import_branch_bad_port 2 '--branch: "25:end9" is not LINE or LINE:PORT'
+run import tests/pcf/tee-reducer.pcf --branch 25:end1
+expect_err import_branch_entry_port 2 '--branch: 25:end1: the route enters the TEE at line 25 through that port'
+run import "$PCF" --schedule 41
+expect_err import_bad_schedule 2 '--schedule: "41" is not an ASME B36.10M/B36.19M schedule'
+run import "$PCF" --tolerance-mm 0
+expect_err import_bad_tolerance 2 '--tolerance-mm: 0\.0000 is outside the allowed range'
+run import tests/bad/pcf_truncated.pcf -o "$TMP/never.json"
+if [ "$RC" -eq 2 ] && [ ! -e "$TMP/never.json" ]; then ok import_bad_writes_nothing
+else fail import_bad_writes_nothing "$(rc_why 2); file written: $([ -e "$TMP/never.json" ] && echo yes || echo no)"; fi
+# The real plant files (skipped when ../shared/data/pcf is absent): info, paths and check run.
+REAL="$SRC/../shared/data/pcf"
+if [ -d "$REAL" ]; then
+  for f in "$REAL"/*.pcf; do
+    b=$(basename "$f" .pcf)
+    for cmd in info paths check; do
+      run "$cmd" "$f"
+      if [ "$cmd" = check ] && [ "$RC" -le 1 ]; then ok "real_pcf/$b/$cmd"
+      elif [ "$RC" -eq 0 ]; then ok "real_pcf/$b/$cmd"
+      else fail "real_pcf/$b/$cmd" "$(rc_why 0); stderr: $(short "$(stderr_flat)")"; fi
+    done
+  done
+else
+  printf 'skip real_pcf: %s is absent\n' "$REAL"
+fi
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)
