@@ -6,6 +6,8 @@
 #include "dynamics/simulate.h"
 #include "kinematics/paths.h"
 #include "network/route.h"
+#include "network/pcf.h"
+#include "analysis/envelope.h"
 
 namespace {
 
@@ -97,6 +99,43 @@ void BM_SimulatePaper(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimulatePaper)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// PCF import of the largest real file (issue 8), and import + the default check (every 1° of
+// mu, 5 mm stations) on both cores. Skipped when ../shared/data/pcf is absent.
+const char* kLargestPcf = PIPECLIMB_SOURCE_DIR "/../shared/data/pcf/stress-export_opps_teste2.pcf";
+
+void BM_PcfImportLargest(benchmark::State& state) {
+  std::string text;
+  try {
+    text = pipeclimb::network::ReadTextFile(kLargestPcf);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  for (auto _ : state) {
+    auto imp = pipeclimb::network::ImportPcf(text, kLargestPcf, {});
+    benchmark::DoNotOptimize(imp.network.fittings.size());
+  }
+}
+BENCHMARK(BM_PcfImportLargest)->Unit(benchmark::kMillisecond);
+
+void BM_PcfImportAndCheckLargest(benchmark::State& state) {
+  std::string text;
+  try {
+    text = pipeclimb::network::ReadTextFile(kLargestPcf);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const auto& robot = pipeclimb::robot::DefaultRobot();
+  for (auto _ : state) {
+    pipeclimb::network::Route route(pipeclimb::network::ImportPcf(text, kLargestPcf, {}).network);
+    pipeclimb::analysis::WallModel wall(route, nullptr, pipeclimb::analysis::WallMode::kAuto);
+    auto r = pipeclimb::analysis::Check(route, robot, wall, pipeclimb::kinematics::SweepAngles(1.0), 5.0);
+    benchmark::DoNotOptimize(r.worst.size());
+  }
+}
+BENCHMARK(BM_PcfImportAndCheckLargest)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
