@@ -11,15 +11,38 @@ endif()
 
 option(PIPECLIMB_BUILD_TESTS "Build the Catch2 tests" ON)
 option(PIPECLIMB_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(PIPECLIMB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PIPECLIMB_FUZZ "Build only the input readers and their libFuzzer harnesses (clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(CGAL REQUIRED)
 
 include(cmake/EmbedFiles.cmake)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-restrict)
+endif()
+if(PIPECLIMB_SANITIZE OR PIPECLIMB_FUZZ)
+  # UB stops the run (no recovery), so a test or a fuzz input that hits it fails.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(PIPECLIMB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PIPECLIMB_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_subdirectory(src/standards)
+  add_subdirectory(src/network)
+  add_subdirectory(src/robot)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
+find_package(CLI11 REQUIRED)
+find_package(CGAL REQUIRED)
 
 # Layers, bottom up (STYLE.md): each links only the layers below it.
 add_subdirectory(src/standards)

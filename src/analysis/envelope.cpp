@@ -187,7 +187,7 @@ bool CheckResult::Failed(bool strict) const {
 }
 
 CheckResult Check(const network::Route& route, const robot::Robot& robot, const WallModel& wall,
-                  const std::vector<double>& mus, double step_mm) {
+                  const std::vector<double>& mus, double step_mm, int threads_wanted) {
   PoseSolver solver(route, robot, wall);
   const std::vector<double> stations = Stations(route, robot, step_mm);
   // Orientations are independent (the solver is stateless; each envelope warm-starts only along
@@ -195,7 +195,8 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
   // depend on the number of threads. The CGAL mesh's lazily built search trees are not shared
   // across threads, so a wall on the mesh runs on one.
   std::vector<std::vector<Verdict>> per(mus.size());
-  unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  unsigned threads = threads_wanted > 0 ? static_cast<unsigned>(threads_wanted)
+                                        : std::max(1u, std::thread::hardware_concurrency());
   if (wall.UsesMesh()) threads = 1;
   threads = std::min<unsigned>(threads, static_cast<unsigned>(mus.size()));
   std::vector<std::exception_ptr> errors(threads);

@@ -57,6 +57,6 @@ struct CheckResult {
 };
 
 CheckResult Check(const network::Route& route, const robot::Robot& robot, const WallModel& wall,
-                  const std::vector<double>& mus, double step_mm);
+                  const std::vector<double>& mus, double step_mm, int threads = 0);
 
 }  // namespace pipeclimb::analysis

@@ -16,6 +16,7 @@ struct CheckOptions {
   std::string mu = "all";
   double sweep_deg = 0;
   double step_mm = 5;
+  int jobs = 0;
   bool strict = false;
   bool json = false;
   WallOptions wall;
@@ -52,7 +53,7 @@ int RunCheck(const CheckOptions& opt) {
   nlohmann::json docs = nlohmann::json::array();
   for (size_t n = 0; n < routes.size(); ++n) {
     const AnalysedRoute& ar = *routes[n];
-    analysis::CheckResult res = analysis::Check(ar.route, robot, *ar.wall, mus, opt.step_mm);
+    analysis::CheckResult res = analysis::Check(ar.route, robot, *ar.wall, mus, opt.step_mm, opt.jobs);
     const bool failed = res.Failed(opt.strict);
     any_fail = any_fail || failed;
     if (opt.json) {
@@ -107,6 +108,8 @@ void SetupCheck(CLI::App& app, Runner* run) {
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations: \"all\" (default, 0..119 at 1°) or degrees, comma-separated");
   sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees");
+  sub->add_option("--jobs", opt->jobs, "Threads for the orientations (default 0: every core; the result is the same)")
+      ->check(CLI::Range(0, 256));
   sub->add_option("--step-mm", opt->step_mm, "Body-centre station spacing along the route, mm (default 5)")
       ->check(CLI::Range(0.05, 1.0e5));
   sub->add_flag("--strict", opt->strict, "Warnings fail too");

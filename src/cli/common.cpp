@@ -10,7 +10,10 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 namespace pipeclimb::cli {
 
@@ -86,24 +89,72 @@ void CheckWritable(const std::string& path, const std::string& option) {
 void WriteFileAtomic(const std::string& path, const std::string& content) {
   namespace fs = std::filesystem;
   fs::path target(path);
-  fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" +
-                                         std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << content;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw OutputError("cannot write " + path + " (" + std::strerror(errno) + ")");
+  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  // mkstemp: a fresh name opened O_EXCL, so a planted file or symlink is never written through;
+  // the rename then replaces `path` itself (a symlink there is replaced, not followed).
+  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
+  int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw OutputError("cannot write " + path + " (" + std::strerror(errno) + ")");
+  ::fchmod(fd, 0644);
+  const char* p = content.data();
+  size_t left = content.size();
+  bool ok = true;
+  while (left > 0) {
+    ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      ok = false;
+      break;
     }
+    p += n;
+    left -= static_cast<size_t>(n);
   }
+  const int err = errno;
+  if (::close(fd) != 0) ok = false;
   std::error_code ec;
-  fs::rename(tmp, target, ec);
+  if (!ok) {
+    fs::remove(tmpl, ec);
+    throw OutputError("cannot write " + path + " (" + std::strerror(err) + ")");
+  }
+  fs::rename(tmpl, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
+    fs::remove(tmpl, ec);
     throw OutputError("cannot write " + path + " (" + ec.message() + ")");
   }
+}
+
+void ReplaceDirAtomic(const std::string& path, const std::function<void(const std::string&)>& fill) {
+  namespace fs = std::filesystem;
+  fs::path target(path);
+  while (!target.empty() && target.filename().empty()) target = target.parent_path();  // "out/"
+  fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  fs::create_directories(parent, ec);
+  std::string tmpl = (parent / ("." + target.filename().string() + ".XXXXXX")).string();
+  if (!::mkdtemp(tmpl.data()))
+    throw OutputError("cannot create a folder beside " + path + " (" + std::strerror(errno) + ")");
+  ::chmod(tmpl.c_str(), 0755);
+  try {
+    fill(tmpl);
+  } catch (...) {
+    fs::remove_all(tmpl, ec);
+    throw;
+  }
+  // Swap: the old folder (or a symlink at `path`, which is replaced, not followed) goes last.
+  const fs::path old = tmpl + ".old";  // unique: the random part of the fresh folder
+  const bool had = fs::exists(fs::symlink_status(target));
+  if (had) fs::rename(target, old, ec);
+  if (ec) {
+    fs::remove_all(tmpl, ec);
+    throw OutputError("cannot replace " + path + " (" + ec.message() + ")");
+  }
+  fs::rename(tmpl, target, ec);
+  if (ec) {
+    if (had) fs::rename(old, target);
+    fs::remove_all(tmpl);
+    throw OutputError("cannot replace " + path + " (" + ec.message() + ")");
+  }
+  if (had) fs::remove_all(old, ec);
 }
 
 void Table::Print(std::ostream& os) const {

@@ -41,8 +41,13 @@ void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot)
 /// Orientations from --mu ("0,30,60", "all") and --sweep STEP_DEG (0 = not given).
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg);
 
-/// Writes `content` to `path` through a temporary file and a rename (throws on failure).
+/// Writes `content` to `path` through a fresh temporary file (mkstemp) and a rename: readers see
+/// the old file or the whole new one; a symlink at `path` is replaced, never written through.
 void WriteFileAtomic(const std::string& path, const std::string& content);
+
+/// Builds a folder with `fill(tmp_dir)` in a fresh sibling (mkdtemp), then swaps it in for
+/// `path`: a failure leaves the old folder as it was; a symlink at `path` is replaced.
+void ReplaceDirAtomic(const std::string& path, const std::function<void(const std::string&)>& fill);
 
 /// Fixed-width text table with a header row.
 class Table {

@@ -45,7 +45,6 @@ int RunRender(const RenderCmdOptions& opt) {
     else if (item == "charts") ro.charts = true;
     else throw InputError("command line", {}, "--what", "\"" + item + "\" is not allowed (allowed: overview, frames, video, charts)");
   }
-  ro.out_dir = opt.out;
   robot::Robot robot = LoadRobotOption(opt.robot);
   AnalysedRoute ar(opt.network, opt.wall);
   CheckRouteFitsRobot(ar.route, robot);
@@ -58,11 +57,16 @@ int RunRender(const RenderCmdOptions& opt) {
   }
   auto t0 = std::chrono::steady_clock::now();
   render::RenderOutputs res;
-  try {
-    res = render::RenderNetwork(ar.route, robot, *ar.wall, *bore, ro);
-  } catch (const std::runtime_error& e) {
-    throw OutputError(e.what());
-  }
+  // Rendered into a fresh folder, then swapped in for --out: a failed run leaves the old one, and
+  // nothing already in --out (a symlink planted there) is written through.
+  ReplaceDirAtomic(opt.out, [&](const std::string& tmp) {
+    ro.out_dir = tmp;
+    try {
+      res = render::RenderNetwork(ar.route, robot, *ar.wall, *bore, ro);
+    } catch (const std::runtime_error& e) {
+      throw OutputError(e.what());
+    }
+  });
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& f : res.files) std::cout << opt.out << "/" << f << "\n";
   std::cerr << "pipeclimb: rendered " << res.files.size() << " files in " << Fixed(secs, 2) << " s ("

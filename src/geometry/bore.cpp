@@ -112,9 +112,22 @@ class Sink {
   }
   void CopyFace(const Mesh& src, FI f, std::map<VI, int>& vmap,
                 const std::map<std::array<double, 3>, int>& shared, int fit, bool is_port) {
+    // The face's vertices from its smallest (by co-ordinates), orientation kept: the copy does
+    // not depend on which half-edge the face happens to start at.
+    std::array<VI, 3> fv;
+    int n = 0;
+    for (VI v : CGAL::vertices_around_face(src.halfedge(f), src)) fv[n++] = v;
+    auto coords = [&](VI v) {
+      const Point& p = src.point(v);
+      return std::array<double, 3>{p.x(), p.y(), p.z()};
+    };
+    int first = 0;
+    for (int k = 1; k < 3; ++k)
+      if (coords(fv[k]) < coords(fv[first])) first = k;
+    std::rotate(fv.begin(), fv.begin() + first, fv.end());
     std::array<int, 3> vs;
     int i = 0;
-    for (VI v : CGAL::vertices_around_face(src.halfedge(f), src)) {
+    for (VI v : fv) {
       auto it = vmap.find(v);
       if (it == vmap.end()) {
         const Point& p = src.point(v);
@@ -342,8 +355,25 @@ struct Bore::Impl {
     };
     share(i);
     share(i + 1);
-    std::map<VI, int> vmap;
+    // CGAL's corefinement returns its faces in an order that varies from run to run (it hashes
+    // addresses): copy them in a canonical order (by their vertices' co-ordinates, each face
+    // started at its smallest vertex, orientation kept) so the mesh files are byte-identical.
+    std::vector<std::pair<std::array<std::array<double, 3>, 3>, FI>> ordered;
     for (FI face : tee.faces()) {
+      std::array<std::array<double, 3>, 3> key;
+      int k = 0;
+      for (VI v : CGAL::vertices_around_face(tee.halfedge(face), tee)) {
+        const Point& p = tee.point(v);
+        key[k++] = {p.x(), p.y(), p.z()};
+      }
+      const int first = static_cast<int>(std::min_element(key.begin(), key.end()) - key.begin());
+      std::rotate(key.begin(), key.begin() + first, key.end());
+      ordered.push_back({key, face});
+    }
+    std::sort(ordered.begin(), ordered.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::map<VI, int> vmap;
+    for (const auto& [key, face] : ordered) {
       int plane = -1;
       for (int k = 0; k < 3 && plane < 0; ++k) {
         bool on = true;

@@ -97,7 +97,9 @@ std::vector<DiskSample> SampleDisks(const Route& route) {
   const Network& net = route.network();
   double r_min = 1e300;
   for (const auto& f : net.fittings) r_min = std::min(r_min, f.pipe.outer_radius_mm());
-  const double step = std::max(0.5 * r_min, 1.0);
+  // Every half of the smallest radius (at least 1 mm), and at most ~4 million disks on any route:
+  // the check stays bounded in time and memory (a 1 km pipe of 1 mm bore would need 2e6).
+  const double step = std::max({0.5 * r_min, 1.0, route.length() / 4e6});
   std::vector<DiskSample> out;
   for (const auto& seg : route.segments()) {
     const Fitting& f = net.fittings[seg.fitting];

@@ -436,7 +436,8 @@ ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& opt, vo
   // Move into place: the old report stays whole until the new one is complete.
   const fs::path old = parent / ("." + target.filename().string() + ".old" + std::to_string(::getpid()));
   std::error_code ec;
-  if (fs::exists(target)) fs::rename(target, old);
+  // symlink_status: a symlink at --out is moved aside itself, never followed.
+  if (fs::exists(fs::symlink_status(target))) fs::rename(target, old);
   fs::rename(tmp, target);
   fs::remove_all(old, ec);
   return res;

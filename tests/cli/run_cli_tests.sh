@@ -447,6 +447,56 @@ else
 fi
 
 # ---------------------------------------------------------------------------------------------
+# 4c. Deterministic output: the same inputs give byte-identical JSON and CSV, whatever the number
+#     of threads.
+# ---------------------------------------------------------------------------------------------
+det() { # NAME ARGS...: runs twice, compares stdout
+  local name=$1; shift
+  run "$@"; local rc1=$RC; cp "$OUT" "$TMP/det1"
+  run "$@"; local rc2=$RC; cp "$OUT" "$TMP/det2"
+  if [ "$rc1" -gt 1 ] || [ "$rc2" -ne "$rc1" ]; then fail "deterministic_$name" "exit $rc1 then $rc2"
+  elif [ ! -s "$TMP/det1" ]; then fail "deterministic_$name" "no output"
+  elif ! cmp -s "$TMP/det1" "$TMP/det2"; then fail "deterministic_$name" "outputs differ: $(cmp "$TMP/det1" "$TMP/det2" | head -1)"
+  else ok "deterministic_$name"; fi
+}
+det info_json info networks/tee-run-cap-nps10.json --json
+det paths_json paths "$NET" --mu all --json
+det envelope_csv envelope networks/plant-riser-nps10.json --mu 0,45 --csv
+det check_json check networks/plant-riser-nps10.json --mu 0,40,80 --json
+det simulate_json simulate "$NET" --mu 30 --json
+det import_json import tests/pcf/tee-reducer.pcf
+run check networks/plant-riser-nps10.json --mu all --json --jobs 1; cp "$OUT" "$TMP/j1"
+run check networks/plant-riser-nps10.json --mu all --json --jobs 2; cp "$OUT" "$TMP/j2"
+if [ -s "$TMP/j1" ] && cmp -s "$TMP/j1" "$TMP/j2"; then ok deterministic_check_threads
+else fail deterministic_check_threads "--jobs 1 and --jobs 2 differ"; fi
+d=$(fresh_dir "sim-csv")
+run simulate "$NET" --mu 30 --csv "$d/a.csv"
+run simulate "$NET" --mu 30 --csv "$d/b.csv"
+if [ -s "$d/a.csv" ] && cmp -s "$d/a.csv" "$d/b.csv"; then ok deterministic_simulate_csv
+else fail deterministic_simulate_csv "CSV files differ or are missing"; fi
+
+# ---------------------------------------------------------------------------------------------
+# 4d. Output safety: a symlink where output goes is replaced, never written through.
+# ---------------------------------------------------------------------------------------------
+d=$(fresh_dir "symlinks")
+printf 'precious\n' >"$d/victim.txt"
+ln -s "$d/victim.txt" "$d/net.json"
+run import "$PCF" -o "$d/net.json"
+if [ "$RC" -eq 0 ] && [ "$(cat "$d/victim.txt")" = precious ] && [ -f "$d/net.json" ] && [ ! -L "$d/net.json" ]; then
+  ok import_output_symlink_replaced
+else fail import_output_symlink_replaced "exit $RC; victim: $(head -c 40 "$d/victim.txt")"; fi
+ln -s "$d/victim.txt" "$d/centre.csv"
+run export "$NET" --centerline "$d/centre.csv"
+if [ "$RC" -eq 0 ] && [ "$(cat "$d/victim.txt")" = precious ] && [ ! -L "$d/centre.csv" ]; then ok export_output_symlink_replaced
+else fail export_output_symlink_replaced "exit $RC; victim: $(head -c 40 "$d/victim.txt")"; fi
+mkdir -p "$d/render"
+ln -s "$d/victim.txt" "$d/render/overview.png"
+run render "$NET" --out "$d/render" --what overview
+if [ "$RC" -eq 0 ] && [ "$(cat "$d/victim.txt")" = precious ] && [ -f "$d/render/overview.png" ] && [ ! -L "$d/render/overview.png" ] && \
+   [ "$(dir_junk "$d" | tr ' ' '\n' | grep -c '^\.')" -eq 0 ]; then ok render_out_symlink_not_followed
+else fail render_out_symlink_not_followed "exit $RC; victim: $(head -c 40 "$d/victim.txt"); left: $(dir_junk "$d")"; fi
+
+# ---------------------------------------------------------------------------------------------
 # 5. Nothing stray left in the working directory the binary ran in.
 # ---------------------------------------------------------------------------------------------
 AFTER=$(snapshot)

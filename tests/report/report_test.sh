@@ -66,6 +66,32 @@ kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 after=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
 if [ "$before" = "$after" ]; then ok report_interrupted_keeps_previous; else fail report_interrupted_keeps_previous "report changed"; fi
 
+# Deterministic: two runs (one and two jobs) give byte-identical HTML, JSON and CSV (the PNG and
+# WebM files come from OpenCV/FFmpeg and are not compared).
+"$BIN" report networks/mpc3-paper.json networks/tee-run-cap-nps10.json --out "$TMP/det/a" --jobs 1 --frames 2 >/dev/null 2>&1
+"$BIN" report networks/mpc3-paper.json networks/tee-run-cap-nps10.json --out "$TMP/det/b" --jobs 2 --frames 2 >/dev/null 2>&1
+why=$(cd "$TMP/det" && n=$(find a -type f \( -name '*.html' -o -name '*.json' -o -name '*.csv' \) | wc -l) && \
+  if [ "$n" -lt 6 ]; then echo "only $n files"; fi; \
+  diff -rq -x '*.png' -x '*.webm' a b | head -3)
+if [ -z "$why" ]; then ok report_deterministic; else fail report_deterministic "$why"; fi
+
+# Names from input files never make paths outside --out: a file called "..json" whose network is
+# named "../../../escaped", beside a symlink planted in the old report.
+mkdir -p "$TMP/safe/in" "$TMP/safe/out/report"
+python3 - "$SRC/networks/mpc3-paper.json" "$TMP/safe/in/..json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d["name"] = "../../../escaped"
+json.dump(d, open(sys.argv[2], "w"))
+PY
+printf 'precious\n' >"$TMP/safe/victim.txt"
+ln -s "$TMP/safe/victim.txt" "$TMP/safe/out/report/index.html"
+"$BIN" report "$TMP/safe/in/..json" --out "$TMP/safe/out/report" --frames 2 >/dev/null 2>&1
+stray=$(cd "$TMP/safe" && find . -newer victim.txt -not -path './out/report*' -not -path './out' -not -path . -not -path ./in | head -3)
+if [ "$(cat "$TMP/safe/victim.txt")" = precious ] && [ -f "$TMP/safe/out/report/index.html" ] && [ ! -L "$TMP/safe/out/report/index.html" ] && \
+   [ -z "$stray" ] && ! find "$TMP" -name 'escaped*' | grep -q .; then ok report_paths_stay_inside_out
+else fail report_paths_stay_inside_out "victim: $(head -c 20 "$TMP/safe/victim.txt"); stray: $stray"; fi
+
 # Headless Chromium: index and a network page, screenshots; every file the browser asked for must
 # exist (its verbose log lists each file URL it loads) and no script error may appear.
 chrome_check() {  # URL -> prints problems, empty when clean

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Builds pipeclimb with AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/ and runs the
+# whole test suite there. Leak reports from the system's OpenGL/LLVM/fontconfig libraries are
+# suppressed (tests/sanitizer/lsan.supp); our own code's are not.
+# Usage: scripts/sanitize.sh [BUILD_DIR]   (after scripts/setup.sh has installed the packages)
+set -euo pipefail
+here=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-"$here/build-asan"}
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIPECLIMB_SANITIZE=ON \
+  -DPIPECLIMB_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" -j2
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
+export LSAN_OPTIONS=suppressions=$here/tests/sanitizer/lsan.supp:print_suppressions=0
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir "$build" --output-on-failure -j2
