@@ -27,7 +27,7 @@ PY
 measure() { # label, command...
   local label=$1; shift
   /usr/bin/time -f "%e %M" -o "$tmp/t" "$@" >/dev/null 2>"$tmp/err" || { rc=$?; [ $rc -le 1 ] || { cat "$tmp/err"; exit 1; }; }
-  read -r secs kb <"$tmp/t"
+  read -r secs kb < <(tail -1 "$tmp/t")
   printf '%-34s %8.2f s %8.0f MB\n' "$label" "$secs" "$((kb / 1024))"
 }
 echo "route: $n fittings"

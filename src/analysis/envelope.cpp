@@ -51,29 +51,32 @@ std::vector<double> Stations(const network::Route& route, const robot::Robot& ro
   return s;
 }
 
+namespace {
+// Continuation: the pose at s starts from the body offset extrapolated from the last two.
+PoseState SolveNext(const PoseSolver& solver, double s, double mu_deg, const PoseState* last,
+                    const PoseState* before) {
+  double g1 = 0, g2 = 0;
+  if (last && before && last->balanced && before->balanced && last->s > before->s) {
+    double w = (s - last->s) / (last->s - before->s);
+    g1 = last->delta_e1 + w * (last->delta_e1 - before->delta_e1);
+    g2 = last->delta_e2 + w * (last->delta_e2 - before->delta_e2);
+  } else if (last && last->balanced) {
+    g1 = last->delta_e1;
+    g2 = last->delta_e2;
+  }
+  return solver.Solve(s, mu_deg, g1, g2);
+}
+}  // namespace
+
 OrientationEnvelope ComputeEnvelope(const PoseSolver& solver, const std::vector<double>& stations,
                                     double mu_deg) {
   OrientationEnvelope env;
   env.mu_deg = mu_deg;
   env.poses.reserve(stations.size());
-  // Continuation: each pose starts from the body offset extrapolated from the last two.
-  double g1 = 0, g2 = 0;
-  const PoseState* last = nullptr;
-  const PoseState* before = nullptr;
   for (double s : stations) {
-    if (last && before && last->balanced && before->balanced && last->s > before->s) {
-      double w = (s - last->s) / (last->s - before->s);
-      g1 = last->delta_e1 + w * (last->delta_e1 - before->delta_e1);
-      g2 = last->delta_e2 + w * (last->delta_e2 - before->delta_e2);
-    } else if (last && last->balanced) {
-      g1 = last->delta_e1;
-      g2 = last->delta_e2;
-    } else {
-      g1 = g2 = 0;
-    }
-    env.poses.push_back(solver.Solve(s, mu_deg, g1, g2));
-    before = last;
-    last = &env.poses.back();
+    const size_t n = env.poses.size();
+    env.poses.push_back(SolveNext(solver, s, mu_deg, n >= 1 ? &env.poses[n - 1] : nullptr,
+                                  n >= 2 ? &env.poses[n - 2] : nullptr));
   }
   return env;
 }
@@ -186,6 +189,46 @@ bool CheckResult::Failed(bool strict) const {
   return false;
 }
 
+namespace {
+// The verdicts of one orientation in chunks of stations, so memory stays bounded on any route
+// length: each chunk's worst places merged in order (the first of equal margins kept, as
+// Verdicts does), the continuation carried across chunks. Same result as Verdicts over
+// ComputeEnvelope of all the stations.
+std::vector<Verdict> VerdictsAlong(const network::Route& route, const robot::Robot& robot,
+                                   const PoseSolver& solver, const std::vector<double>& stations,
+                                   double mu_deg) {
+  constexpr size_t kChunk = 4096;
+  OrientationEnvelope env;
+  env.mu_deg = mu_deg;
+  env.poses.reserve(std::min(kChunk, stations.size()));
+  PoseState last, before;
+  size_t done = 0;
+  std::vector<Verdict> worst;
+  for (size_t a = 0; a < stations.size(); a += kChunk) {
+    env.poses.clear();
+    const size_t b = std::min(a + kChunk, stations.size());
+    for (size_t k = a; k < b; ++k) {
+      const size_t n = env.poses.size();
+      const PoseState* l = n >= 1 ? &env.poses[n - 1] : (done >= 1 ? &last : nullptr);
+      const PoseState* p = n >= 2 ? &env.poses[n - 2] : (n == 1 ? (done >= 1 ? &last : nullptr) : (done >= 2 ? &before : nullptr));
+      env.poses.push_back(SolveNext(solver, stations[k], mu_deg, l, p));
+    }
+    const size_t n = env.poses.size();
+    before = n >= 2 ? env.poses[n - 2] : last;
+    last = env.poses[n - 1];
+    done += n;
+    std::vector<Verdict> v = Verdicts(route, robot, env);
+    if (worst.empty()) {
+      worst = std::move(v);
+    } else {
+      for (size_t i = 0; i < v.size(); ++i)
+        if (v[i].margin < worst[i].margin) worst[i] = std::move(v[i]);
+    }
+  }
+  return worst;
+}
+}  // namespace
+
 CheckResult Check(const network::Route& route, const robot::Robot& robot, const WallModel& wall,
                   const std::vector<double>& mus, double step_mm, int threads_wanted) {
   PoseSolver solver(route, robot, wall);
@@ -202,10 +245,8 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
   std::vector<std::exception_ptr> errors(threads);
   auto work = [&](unsigned t) {
     try {
-      for (size_t k = t; k < mus.size(); k += threads) {
-        OrientationEnvelope env = ComputeEnvelope(solver, stations, mus[k]);
-        per[k] = Verdicts(route, robot, env);
-      }
+      for (size_t k = t; k < mus.size(); k += threads)
+        per[k] = VerdictsAlong(route, robot, solver, stations, mus[k]);
     } catch (...) {
       errors[t] = std::current_exception();
     }

@@ -3,6 +3,7 @@
 #include "kinematics/paths.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -157,6 +158,10 @@ void ReplaceDirAtomic(const std::string& path, const std::function<void(const st
   if (had) fs::remove_all(old, ec);
 }
 
+namespace {
+const char kSpaces[] = "                                                                                                                                ";
+}  // namespace
+
 void Table::Print(std::ostream& os) const {
   std::vector<size_t> width(header_.size(), 0);
   auto measure = [&](const std::vector<std::string>& row) {
@@ -174,7 +179,12 @@ void Table::Print(std::ostream& os) const {
       size_t n = 0;
       for (unsigned char c : row[i]) n += (c & 0xC0) != 0x80;
       os << row[i];
-      if (i + 1 < row.size()) os << std::string(width[i] - n + 2, ' ');
+      if (i + 1 < row.size())
+        for (size_t pad = width[i] - n + 2; pad > 0;) {
+          const size_t k = std::min(pad, sizeof kSpaces - 1);
+          os.write(kSpaces, static_cast<std::streamsize>(k));
+          pad -= k;
+        }
     }
     os << "\n";
   };
@@ -187,9 +197,11 @@ void Table::Print(std::ostream& os) const {
 
 std::string Fixed(double v, int decimals) {
   if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.00"
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(decimals) << v;
-  return os.str();
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  // std::to_chars: the same digits as the iostream fixed format, without a stream per number.
+  char buf[352];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  return std::string(buf, r.ptr);
 }
 
 std::string VecStr(const network::Vec3& v, int decimals) {

@@ -28,6 +28,8 @@ struct NetworkPaths {
 
 std::string Id(int i) { return std::string(1, kinematics::kTrackIds[i]); }
 
+constexpr const char* kOrientationsMark = "@orientations@";
+
 nlohmann::json ToJson(const NetworkPaths& np, const robot::Robot& robot) {
   const network::Network& net = np.route.network();
   nlohmann::json j;
@@ -40,8 +42,19 @@ nlohmann::json ToJson(const NetworkPaths& np, const robot::Robot& robot) {
   j["body_end_s_mm"] = Round(np.timeline.end_s_mm, 3);
   j["traverse_time_s"] = Round(np.timeline.traverse_time_s, 3);
   j["centerline_length_mm"] = Round(np.route.length(), 3);
-  j["orientations"] = nlohmann::json::array();
-  for (const auto& o : np.orientations) {
+  j["orientations"] = kOrientationsMark;
+  const auto& w = np.orientations[np.worst];
+  j["worst"] = {{"mu_deg", w.mu_deg},
+                {"index", w.widest_fitting},
+                {"type", std::string(network::ToString(net.fittings[w.widest_fitting].type))},
+                {"speed_ratio_spread", Round(w.widest_spread, 6)},
+                {"speed_spread_mm_s", Round(w.widest_spread * np.timeline.body_speed_mm_s, 4)}};
+  return j;
+}
+
+nlohmann::json OrientationJson(const NetworkPaths& np, const kinematics::OrientationPaths& o) {
+  const network::Network& net = np.route.network();
+  {
     nlohmann::json oj;
     oj["mu_deg"] = o.mu_deg;
     oj["tracks"] = nlohmann::json::array();
@@ -65,15 +78,44 @@ nlohmann::json ToJson(const NetworkPaths& np, const robot::Robot& robot) {
       oj["segments"].push_back(sj);
     }
     oj["widest"] = {{"index", o.widest_fitting}, {"speed_ratio_spread", Round(o.widest_spread, 6)}};
-    j["orientations"].push_back(oj);
+    return oj;
   }
-  const auto& w = np.orientations[np.worst];
-  j["worst"] = {{"mu_deg", w.mu_deg},
-                {"index", w.widest_fitting},
-                {"type", std::string(network::ToString(net.fittings[w.widest_fitting].type))},
-                {"speed_ratio_spread", Round(w.widest_spread, 6)},
-                {"speed_spread_mm_s", Round(w.widest_spread * np.timeline.body_speed_mm_s, 4)}};
-  return j;
+}
+
+// Writes `text` with every line indented by `indent` spaces.
+void WriteIndented(std::ostream& os, const std::string& text, int indent) {
+  const std::string pad(indent, ' ');
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    os << pad;
+    os.write(text.data() + pos, static_cast<std::streamsize>(end - pos));
+    if (end < text.size()) os << '\n';
+    pos = end + 1;
+  }
+}
+
+// The document as nlohmann's dump(2) would print it, but streamed one orientation at a time, so
+// a 10,000-fitting route's --mu all (870 MB of JSON) never sits in memory as one tree.
+void StreamJson(const NetworkPaths& np, const robot::Robot& robot, std::ostream& os, int indent) {
+  const std::string head = ToJson(np, robot).dump(2);
+  const std::string mark = "\"orientations\": \"" + std::string(kOrientationsMark) + "\"";
+  const size_t at = head.find(mark);
+  WriteIndented(os, head.substr(0, at) + "\"orientations\": [", indent);
+  os << "\n";
+  for (size_t i = 0; i < np.orientations.size(); ++i) {
+    WriteIndented(os, OrientationJson(np, np.orientations[i]).dump(2), indent + 4);
+    os << (i + 1 < np.orientations.size() ? ",\n" : "\n");
+  }
+  os << std::string(indent + 2, ' ') << "]";
+  const std::string rest = head.substr(at + mark.size());  // ",\n  \"robot\": ...\n}"
+  const size_t nl = rest.find('\n');
+  os << rest.substr(0, nl);
+  if (nl != std::string::npos) {
+    os << '\n';
+    WriteIndented(os, rest.substr(nl + 1), indent);
+  }
 }
 
 void PrintTable(const NetworkPaths& np, std::ostream& os) {
@@ -142,14 +184,17 @@ int RunPaths(const PathsOptions& opt) {
     all.push_back(std::move(np));
   }
   if (opt.json) {
-    nlohmann::json out;
     if (all.size() == 1) {
-      out = ToJson(all.front(), robot);
+      StreamJson(all.front(), robot, std::cout, 0);
     } else {
-      out = nlohmann::json::array();
-      for (const auto& np : all) out.push_back(ToJson(np, robot));
+      std::cout << "[\n";
+      for (size_t i = 0; i < all.size(); ++i) {
+        StreamJson(all[i], robot, std::cout, 2);
+        std::cout << (i + 1 < all.size() ? ",\n" : "\n");
+      }
+      std::cout << "]";
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << "\n";
   } else if (opt.csv) {
     std::cout << "network,mu_deg,index,type,centerline_mm,track,path_mm,speed_ratio,speed_mm_s,t_enter_s,t_leave_s\n";
     for (const auto& np : all) PrintCsv(np, std::cout);

@@ -95,3 +95,29 @@ TEST_CASE("A module over an equal tee's branch opening loses its wall", "[analys
   CHECK(v["contact"].type == "tee");
   CHECK_THAT(v["contact"].message, Catch::Contains("0 of 3 rollers"));
 }
+
+TEST_CASE("Check in chunks and on threads equals the verdicts over the whole envelope", "[analysis][check]") {
+  // 47 m of route: about 9,500 stations, so three chunks of 4,096.
+  Route route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/plant-riser-nps10.json")));
+  const robot::Robot& robot = robot::DefaultRobot();
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  PoseSolver solver(route, robot, wall);
+  const std::vector<double> stations = Stations(route, robot, 5.0);
+  REQUIRE(stations.size() > 2 * 4096);
+  const std::vector<double> mus = {0, 37, 90};
+  CheckResult one = Check(route, robot, wall, mus, 5.0, 1), two = Check(route, robot, wall, mus, 5.0, 2);
+  for (size_t k = 0; k < mus.size(); ++k) {
+    std::vector<Verdict> whole = Verdicts(route, robot, ComputeEnvelope(solver, stations, mus[k]));
+    const auto& a = one.by_orientation[k].second;
+    const auto& b = two.by_orientation[k].second;
+    REQUIRE(a.size() == whole.size());
+    for (size_t i = 0; i < whole.size(); ++i) {
+      INFO(whole[i].name << " at mu " << mus[k]);
+      CHECK(a[i].margin == whole[i].margin);
+      CHECK(a[i].s_mm == whole[i].s_mm);
+      CHECK(a[i].message == whole[i].message);
+      CHECK(b[i].margin == a[i].margin);
+      CHECK(b[i].message == a[i].message);
+    }
+  }
+}
