@@ -83,7 +83,7 @@ void SetupImport(CLI::App& app, Runner* run) {
                   "PIPELINE-REFERENCE to import (default: the first; \"all\": every pipeline as one)");
   sub->add_option("--start", opt->pcf.start,
                   "Open end to start from: the line of its END-POINT or component, or x,y,z in file units "
-                  "(default: the end that gives the longest route)");
+                  "(default: the walk with the fewest turns at junctions, then the longest)");
   sub->add_option("--branch", opt->pcf.branch,
                   "At the junction whose record is on LINE, leave through its branch (or PORT: end1, end2, "
                   "branch1, branch2); repeatable")
