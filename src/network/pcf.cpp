@@ -986,7 +986,7 @@ class Importer {
     } else {
       starts = open_nodes_;
     }
-    // Along the runs first, then a route that ends at an end, then the longest.
+    // Fewest turns at junctions (the straightest way along the runs), then the longest.
     std::optional<WalkResult> best;
     auto better = [](const WalkResult& a, const WalkResult& b) {
       if (a.turns != b.turns) return a.turns < b.turns;
