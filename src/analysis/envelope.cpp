@@ -1,6 +1,7 @@
 #include "analysis/envelope.h"
 
 #include <exception>
+#include <functional>
 #include <thread>
 
 #include "kinematics/paths.h"
@@ -68,16 +69,25 @@ PoseState SolveNext(const PoseSolver& solver, double s, double mu_deg, const Pos
 }
 }  // namespace
 
+void ForEachPose(const PoseSolver& solver, const std::vector<double>& stations, double mu_deg,
+                 const std::function<void(const PoseState&)>& visit) {
+  PoseState last, before;
+  size_t n = 0;
+  for (double s : stations) {
+    PoseState p = SolveNext(solver, s, mu_deg, n >= 1 ? &last : nullptr, n >= 2 ? &before : nullptr);
+    visit(p);
+    before = std::move(last);
+    last = std::move(p);
+    ++n;
+  }
+}
+
 OrientationEnvelope ComputeEnvelope(const PoseSolver& solver, const std::vector<double>& stations,
                                     double mu_deg) {
   OrientationEnvelope env;
   env.mu_deg = mu_deg;
   env.poses.reserve(stations.size());
-  for (double s : stations) {
-    const size_t n = env.poses.size();
-    env.poses.push_back(SolveNext(solver, s, mu_deg, n >= 1 ? &env.poses[n - 1] : nullptr,
-                                  n >= 2 ? &env.poses[n - 2] : nullptr));
-  }
+  ForEachPose(solver, stations, mu_deg, [&](const PoseState& p) { env.poses.push_back(p); });
   return env;
 }
 

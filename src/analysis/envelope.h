@@ -2,6 +2,7 @@
 // `check` (MODEL.md §7).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,13 +11,18 @@
 namespace pipeclimb::analysis {
 
 /// Body-centre stations over the traverse of kinematics::MakeTimeline at `step_mm`, plus every
-/// fitting boundary in it. Throws std::invalid_argument if the route is shorter than the robot.
+/// fitting boundary in it. Throws InputError if the route is shorter than the robot.
 std::vector<double> Stations(const network::Route& route, const robot::Robot& robot, double step_mm);
 
 struct OrientationEnvelope {
   double mu_deg = 0;
   std::vector<PoseState> poses;
 };
+
+/// Visits the poses along the stations for one orientation in order, each solved from the body
+/// offset of the poses before it; only the last two are kept, so memory does not grow.
+void ForEachPose(const PoseSolver& solver, const std::vector<double>& stations, double mu_deg,
+                 const std::function<void(const PoseState&)>& visit);
 
 /// Poses along the stations for one orientation, each starting from the last body offset.
 OrientationEnvelope ComputeEnvelope(const PoseSolver& solver, const std::vector<double>& stations,

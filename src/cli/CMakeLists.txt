@@ -1,4 +1,4 @@
-add_library(pc_cli STATIC common.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp analysis_common.cpp simulate.cpp render_cmd.cpp report_cmd.cpp import_cmd.cpp)
+add_library(pc_cli STATIC common.cpp options.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp analysis_common.cpp simulate.cpp render_cmd.cpp report_cmd.cpp import_cmd.cpp)
 target_include_directories(pc_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(pc_cli PUBLIC pc_report pc_render pc_dynamics pc_analysis pc_kinematics pc_robot pc_geometry pc_network CLI11::CLI11)
 add_executable(pipeclimb main.cpp)

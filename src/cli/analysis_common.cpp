@@ -1,5 +1,9 @@
 #include "cli/analysis_common.h"
 
+#include "cli/options.h"
+#include "core/limits.h"
+#include "kinematics/paths.h"
+
 namespace pipeclimb::cli {
 
 void AddWallOptions(CLI::App* sub, WallOptions* opt) {
@@ -8,7 +12,16 @@ void AddWallOptions(CLI::App* sub, WallOptions* opt) {
                   "the rest) or mesh (the bore mesh everywhere)")
       ->check(CLI::IsMember({"auto", "mesh"}));
   sub->add_option("--tolerance-mm", opt->tolerance_mm, "Bore mesh tessellation tolerance, mm")
-      ->check(CLI::Range(0.001, 50.0));
+      ->check(Decimal(0.001, 50, End::kClosed, End::kClosed, "mm"));
+}
+
+void CheckPoseWork(const network::Route& route, const robot::Robot& robot, size_t orientations,
+                   double step_mm) {
+  const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  const double stations = (tl.end_s_mm - tl.start_s_mm) / step_mm + 2.0 * route.fittings().size() + 1;
+  CheckLimit(static_cast<double>(orientations) * stations, limits::kMaxPoseSolves, "--step-mm",
+             "poses to solve in " + route.network().file + " (orientations x body-centre stations)",
+             "use a larger --step-mm or fewer orientations");
 }
 
 AnalysedRoute::AnalysedRoute(const std::string& path, const WallOptions& opt)

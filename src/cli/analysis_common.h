@@ -19,6 +19,11 @@ struct WallOptions {
 
 void AddWallOptions(CLI::App* sub, WallOptions* opt);
 
+/// Throws InputError when `orientations` x the body-centre stations at `step_mm` exceed
+/// limits::kMaxPoseSolves (counted before the stations are made).
+void CheckPoseWork(const network::Route& route, const robot::Robot& robot, size_t orientations,
+                   double step_mm);
+
 /// A route with the query structures the suspension model needs. Not movable: the wall model
 /// refers to the route and the bore.
 struct AnalysedRoute {

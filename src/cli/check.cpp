@@ -6,6 +6,7 @@
 #include "analysis/envelope.h"
 #include "cli/analysis_common.h"
 #include "cli/commands.h"
+#include "cli/options.h"
 
 namespace pipeclimb::cli {
 namespace {
@@ -41,13 +42,12 @@ nlohmann::json VerdictJson(const analysis::Verdict& v, bool detail) {
 }
 
 int RunCheck(const CheckOptions& opt) {
-  if (!(opt.step_mm > 0)) throw InputError("command line", {}, "--step-mm", "must be positive");
   std::vector<double> mus = ParseMuOption(opt.mu == "all" && opt.sweep_deg > 0 ? "" : opt.mu, opt.sweep_deg);
   robot::Robot robot = LoadRobotOption(opt.robot);
   std::vector<std::unique_ptr<AnalysedRoute>> routes;
   for (const auto& path : opt.networks) {
     routes.push_back(std::make_unique<AnalysedRoute>(path, opt.wall));
-    CheckRouteFitsRobot(routes.back()->route, robot);
+    CheckPoseWork(routes.back()->route, robot, mus.size(), opt.step_mm);
   }
   bool any_fail = false;
   nlohmann::json docs = nlohmann::json::array();
@@ -93,7 +93,7 @@ int RunCheck(const CheckOptions& opt) {
     }
     t.Print(std::cout);
   }
-  if (opt.json) std::cout << (docs.size() == 1 ? docs[0] : docs).dump(2) << "\n";
+  if (opt.json) PrintJson(docs.size() == 1 ? docs[0] : docs);
   return any_fail ? kCheckFailed : kOk;
 }
 
@@ -107,11 +107,12 @@ void SetupCheck(CLI::App& app, Runner* run) {
   sub->add_option("networks", opt->networks, "Network files")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations: \"all\" (default, 0..119 at 1°) or degrees, comma-separated");
-  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees");
+  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
+      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
   sub->add_option("--jobs", opt->jobs, "Threads for the orientations (default 0: every core; the result is the same)")
-      ->check(CLI::Range(0, 256));
+      ->check(Whole(0, 256));
   sub->add_option("--step-mm", opt->step_mm, "Body-centre station spacing along the route, mm (default 5)")
-      ->check(CLI::Range(0.05, 1.0e5));
+      ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
   sub->add_flag("--strict", opt->strict, "Warnings fail too");
   sub->add_flag("--json", opt->json, "JSON: {\"verdict\", \"checks\": [...], \"orientations\": [...]}");
   AddWallOptions(sub, &opt->wall);

@@ -1,5 +1,8 @@
 #include "cli/common.h"
 
+#include "core/json_dump.h"
+#include "core/limits.h"
+#include "core/text.h"
 #include "kinematics/paths.h"
 
 #include <cerrno>
@@ -19,18 +22,30 @@
 namespace pipeclimb::cli {
 
 int Guarded(const std::function<int()>& body) {
+  int rc = kInternal;
   try {
-    return body();
+    rc = body();
   } catch (const InputError& e) {
     std::cerr << "pipeclimb: error: " << e.what() << "\n";
-    return kInvalidInput;
+    rc = kInvalidInput;
   } catch (const OutputError& e) {
     std::cerr << "pipeclimb: error: " << e.what() << "\n";
-    return kInternal;
+    rc = kInternal;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "pipeclimb: internal error: out of memory\n";
+    rc = kInternal;
   } catch (const std::exception& e) {
     std::cerr << "pipeclimb: internal error: " << e.what() << "\n";
+    rc = kInternal;
+  }
+  if (const int err = files::FinishStdout(); err && rc != kInternal) {
+    std::cerr << "pipeclimb: error: cannot write to standard output (" << std::strerror(err)
+              << "); when it is a file, what this run wrote to it was removed\n";
+    return kInternal;
+  } else if (err) {
     return kInternal;
   }
+  return rc;
 }
 
 network::Route LoadRoute(const std::string& path) {
@@ -42,17 +57,28 @@ robot::Robot LoadRobotOption(const std::string& path) {
 }
 
 void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot) {
-  try {
-    kinematics::MakeTimeline(route, robot);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(route.network().file, {}, "route", e.what());
-  }
+  kinematics::MakeTimeline(route, robot);  // throws InputError naming the network file
 }
+
+void CheckLimit(double count, double limit, const std::string& option, const std::string& what,
+                const std::string& fix) {
+  if (count <= limit) return;
+  throw InputError("command line", {}, option,
+                   what + ": " + text::ShownNumber(std::ceil(count)) + " (allowed: at most " +
+                       text::ShownNumber(limit) + "; " + fix + ")");
+}
+
+void CheckStdout() {
+  if (std::cout) return;
+  const int err = errno ? errno : EIO;
+  throw OutputError(std::string("cannot write to standard output (") + std::strerror(err) + ")");
+}
+
+void PrintJson(const nlohmann::json& j) { std::cout << DumpJson(j, 2) << "\n"; }
 
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
   if (sweep_deg > 0) {
     if (!mu.empty()) throw InputError("command line", {}, "--sweep", "give --mu or --sweep, not both");
-    if (!(sweep_deg <= 120)) throw InputError("command line", {}, "--sweep", Fixed(sweep_deg, 3) + " is outside (0, 120] degrees");
     return kinematics::SweepAngles(sweep_deg);
   }
   if (mu.empty()) return {0, 30, 60};
@@ -62,100 +88,17 @@ std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
   while (start <= mu.size()) {
     size_t comma = mu.find(',', start);
     std::string tok = mu.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    char* end = nullptr;
-    double v = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(v) || std::abs(v) > 360)
-      throw InputError("command line", {}, "--mu", "\"" + tok + "\" is not an angle (allowed: \"all\" or degrees in [-360, 360], comma-separated, e.g. 0,30,60)");
-    out.push_back(v);
+    const auto v = text::ParseDecimal(tok);
+    if (!v || std::abs(*v) > 360)
+      throw InputError("command line", {}, "--mu",
+                       "\"" + text::Shown(tok) + "\" is not an angle (allowed: \"all\" or decimal degrees in [-360, 360], comma-separated, e.g. 0,30,60)");
+    out.push_back(*v);
+    if (out.size() > static_cast<size_t>(limits::kMaxOrientations))
+      throw InputError("command line", {}, "--mu", "more than " + std::to_string(limits::kMaxOrientations) + " orientations (allowed: at most " + std::to_string(limits::kMaxOrientations) + ")");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return out;
-}
-
-void CheckWritable(const std::string& path, const std::string& option) {
-  namespace fs = std::filesystem;
-  fs::path dir = fs::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    throw OutputError("cannot write " + path + " (" + option + "): the folder " + dir.string() + " does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw OutputError("cannot write " + path + " (" + option + "): the folder " + dir.string() +
-                      " is not writable (" + std::strerror(errno) + ")");
-  if (fs::is_directory(path, ec))
-    throw OutputError("cannot write " + path + " (" + option + "): it is a directory");
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  // mkstemp: a fresh name opened O_EXCL, so a planted file or symlink is never written through;
-  // the rename then replaces `path` itself (a symlink there is replaced, not followed).
-  std::string tmpl = (dir / ("." + target.filename().string() + ".XXXXXX")).string();
-  int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw OutputError("cannot write " + path + " (" + std::strerror(errno) + ")");
-  ::fchmod(fd, 0644);
-  const char* p = content.data();
-  size_t left = content.size();
-  bool ok = true;
-  while (left > 0) {
-    ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ok = false;
-      break;
-    }
-    p += n;
-    left -= static_cast<size_t>(n);
-  }
-  const int err = errno;
-  if (::close(fd) != 0) ok = false;
-  std::error_code ec;
-  if (!ok) {
-    fs::remove(tmpl, ec);
-    throw OutputError("cannot write " + path + " (" + std::strerror(err) + ")");
-  }
-  fs::rename(tmpl, target, ec);
-  if (ec) {
-    fs::remove(tmpl, ec);
-    throw OutputError("cannot write " + path + " (" + ec.message() + ")");
-  }
-}
-
-void ReplaceDirAtomic(const std::string& path, const std::function<void(const std::string&)>& fill) {
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  while (!target.empty() && target.filename().empty()) target = target.parent_path();  // "out/"
-  fs::path parent = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  std::error_code ec;
-  fs::create_directories(parent, ec);
-  std::string tmpl = (parent / ("." + target.filename().string() + ".XXXXXX")).string();
-  if (!::mkdtemp(tmpl.data()))
-    throw OutputError("cannot create a folder beside " + path + " (" + std::strerror(errno) + ")");
-  ::chmod(tmpl.c_str(), 0755);
-  try {
-    fill(tmpl);
-  } catch (...) {
-    fs::remove_all(tmpl, ec);
-    throw;
-  }
-  // Swap: the old folder (or a symlink at `path`, which is replaced, not followed) goes last.
-  const fs::path old = tmpl + ".old";  // unique: the random part of the fresh folder
-  const bool had = fs::exists(fs::symlink_status(target));
-  if (had) fs::rename(target, old, ec);
-  if (ec) {
-    fs::remove_all(tmpl, ec);
-    throw OutputError("cannot replace " + path + " (" + ec.message() + ")");
-  }
-  fs::rename(tmpl, target, ec);
-  if (ec) {
-    if (had) fs::rename(old, target);
-    fs::remove_all(tmpl);
-    throw OutputError("cannot replace " + path + " (" + ec.message() + ")");
-  }
-  if (had) fs::remove_all(old, ec);
 }
 
 namespace {

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/errors.h"
+#include "core/files.h"
 #include "network/route.h"
 #include "robot/robot.h"
 
@@ -16,17 +18,11 @@ namespace pipeclimb::cli {
 /// Exit codes for every command (SPEC.md §3).
 enum ExitCode : int { kOk = 0, kCheckFailed = 1, kInvalidInput = 2, kInternal = 3 };
 
-/// An output that could not be written (exit 3).
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using pipeclimb::OutputError;
 
-/// Throws OutputError unless `path`'s folder exists and is writable (checked before any work).
-void CheckWritable(const std::string& path, const std::string& option);
-
-/// Runs `body`, mapping InputError to exit 2, OutputError to 3 and any other exception to exit
-/// 3 as an internal error, with the message on stderr.
+/// Runs `body`, mapping InputError to exit 2, OutputError to 3 and any other exception (running
+/// out of memory included) to exit 3 as an internal error, with the message on stderr; then checks
+/// that everything written to standard output got there (else exit 3).
 int Guarded(const std::function<int()>& body);
 
 /// Loads, validates and builds the route of a network file (throws InputError).
@@ -41,13 +37,21 @@ void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot)
 /// Orientations from --mu ("0,30,60", "all") and --sweep STEP_DEG (0 = not given).
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg);
 
-/// Writes `content` to `path` through a fresh temporary file (mkstemp) and a rename: readers see
-/// the old file or the whole new one; a symlink at `path` is replaced, never written through.
-void WriteFileAtomic(const std::string& path, const std::string& content);
+/// Checks single-file outputs and folders before any work (files::CheckOutputFiles).
+using files::CheckOutputFiles;
+using files::WriteFileAtomic;
 
-/// Builds a folder with `fill(tmp_dir)` in a fresh sibling (mkdtemp), then swaps it in for
-/// `path`: a failure leaves the old folder as it was; a symlink at `path` is replaced.
-void ReplaceDirAtomic(const std::string& path, const std::function<void(const std::string&)>& fill);
+/// Throws OutputError (with the reason) when a write to standard output has failed: long outputs
+/// call it as they go, so a full disk or a closed pipe stops the run early.
+void CheckStdout();
+
+/// Writes JSON to standard output (invalid UTF-8 in strings replaced, never an error).
+void PrintJson(const nlohmann::json& j);
+
+/// Throws InputError when `count` exceeds `limit`: `what` says what was counted, `fix` what to
+/// change ("a larger --step-mm").
+void CheckLimit(double count, double limit, const std::string& option, const std::string& what,
+                const std::string& fix);
 
 /// Fixed-width text table with a header row.
 class Table {

@@ -9,6 +9,8 @@
 #include "analysis/envelope.h"
 #include "cli/analysis_common.h"
 #include "cli/commands.h"
+#include "cli/options.h"
+#include "core/limits.h"
 
 namespace pipeclimb::cli {
 namespace {
@@ -53,25 +55,28 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   AnalysedRoute ar(opt.network, opt.wall);
   CheckRouteFitsRobot(ar.route, robot);
   const network::Network& net = ar.route.network();
+  CheckPoseWork(ar.route, robot, mus.size(), opt.step_mm);
   analysis::PoseSolver solver(ar.route, robot, *ar.wall);
   const auto stations = analysis::Stations(ar.route, robot, opt.step_mm);
-  std::vector<analysis::OrientationEnvelope> envs;
-  for (double mu : mus) envs.push_back(analysis::ComputeEnvelope(solver, stations, mu));
-
+  // One orientation at a time, each pose streamed or folded into its ranges as it is solved:
+  // memory does not grow with the route.
   if (opt.csv) {
     std::cout << "mu_deg,s_mm,index,type,module,c_front_mm,c_rear_mm,tilt_deg,contacts,normal_n,"
                  "delta_e1_mm,delta_e2_mm,chassis_clearance_mm,balanced\n";
-    for (const auto& e : envs)
-      for (const auto& p : e.poses)
+    for (double mu : mus) {
+      analysis::ForEachPose(solver, stations, mu, [&](const analysis::PoseState& p) {
         for (int i = 0; i < 3; ++i) {
           const auto& m = p.modules[i];
-          std::cout << e.mu_deg << "," << Fixed(p.s, 3) << "," << p.fitting << ","
+          std::cout << mu << "," << Fixed(p.s, 3) << "," << p.fitting << ","
                     << network::ToString(net.fittings[p.fitting].type) << "," << static_cast<char>('A' + i) << ","
                     << Fixed(m.c_front, 4) << "," << Fixed(m.c_rear, 4) << "," << Fixed(m.tilt_deg, 4) << ","
                     << m.contacts << "," << Fixed(m.normal_n, 3) << "," << Fixed(p.delta_e1, 4) << ","
                     << Fixed(p.delta_e2, 4) << "," << Fixed(p.chassis_clearance_mm, 3) << ","
                     << (p.balanced ? 1 : 0) << "\n";
         }
+      });
+      CheckStdout();
+    }
     return kOk;
   }
   nlohmann::json doc;
@@ -81,16 +86,17 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   doc["step_mm"] = opt.step_mm;
   doc["orientations"] = nlohmann::json::array();
   if (!opt.json) std::cout << net.name << "  (" << net.file << ")\n";
-  for (const auto& e : envs) {
+  for (double mu : mus) {
     std::vector<std::array<Range, 3>> per(net.fittings.size());
     std::array<Range, 3> route_range;
-    for (const auto& p : e.poses)
+    analysis::ForEachPose(solver, stations, mu, [&](const analysis::PoseState& p) {
       for (int i = 0; i < 3; ++i) {
         per[p.fitting][i].Add(p.modules[i]);
         route_range[i].Add(p.modules[i]);
       }
+    });
     if (opt.json) {
-      nlohmann::json o = {{"mu_deg", e.mu_deg}, {"fittings", nlohmann::json::array()}};
+      nlohmann::json o = {{"mu_deg", mu}, {"fittings", nlohmann::json::array()}};
       for (size_t f = 0; f < per.size(); ++f) {
         if (per[f][0].contacts_min == (1 << 30)) continue;  // no station in it
         nlohmann::json fj = {{"index", f}, {"type", std::string(network::ToString(net.fittings[f].type))},
@@ -111,7 +117,7 @@ int RunEnvelope(const EnvelopeOptions& opt) {
       doc["orientations"].push_back(o);
       continue;
     }
-    std::cout << "\nmu = " << Fixed(e.mu_deg, 1) << " deg (compression min..max over front and rear linkages)\n";
+    std::cout << "\nmu = " << Fixed(mu, 1) << " deg (compression min..max over front and rear linkages)\n";
     Table t({"#", "fitting", "module A", "module B", "module C"});
     for (size_t f = 0; f < per.size(); ++f) {
       if (per[f][0].contacts_min == (1 << 30)) continue;
@@ -120,7 +126,7 @@ int RunEnvelope(const EnvelopeOptions& opt) {
     t.Add({"", "route", route_range[0].Text(), route_range[1].Text(), route_range[2].Text()});
     t.Print(std::cout);
   }
-  if (opt.json) std::cout << doc.dump(2) << "\n";
+  if (opt.json) PrintJson(doc);
   return kOk;
 }
 
@@ -134,9 +140,10 @@ void SetupEnvelope(CLI::App& app, Runner* run) {
   sub->add_option("network", opt->network, "Network file")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations in degrees, comma-separated, or \"all\"; default 0,30,60");
-  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees");
+  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
+      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
   sub->add_option("--step-mm", opt->step_mm, "Body-centre station spacing, mm (default 5)")
-      ->check(CLI::Range(0.05, 1.0e5));
+      ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
   sub->add_flag("--csv", opt->csv, "CSV along s: one row per orientation, station and module");
   sub->add_flag("--json", opt->json, "JSON: min/max per fitting and over the route");
   AddWallOptions(sub, &opt->wall);

@@ -4,6 +4,8 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "cli/options.h"
+#include "core/json_dump.h"
 #include "network/json_doc.h"
 #include "network/pcf.h"
 
@@ -48,7 +50,7 @@ void PrintList(const network::PcfImport& imp, std::ostream& os) {
 }
 
 int RunImport(const ImportOptions& opt) {
-  if (!opt.output.empty()) CheckWritable(opt.output, "-o");
+  CheckOutputFiles({{"-o", opt.output}}, {opt.input});
   const std::string text = network::ReadTextFile(opt.input);
   network::PcfImport imp = network::ImportPcf(text, opt.input, opt.pcf);
   for (const auto& w : imp.network.warnings) std::cerr << "pipeclimb: warning: " << w.ToString() << "\n";
@@ -56,7 +58,7 @@ int RunImport(const ImportOptions& opt) {
     PrintList(imp, std::cout);
     return kOk;
   }
-  const std::string doc = imp.document.dump(2) + "\n";
+  const std::string doc = DumpJson(imp.document, 2) + "\n";
   if (opt.output.empty()) {
     std::cout << doc;
   } else {
@@ -93,7 +95,8 @@ void SetupImport(CLI::App& app, Runner* run) {
       ->capture_default_str();
   sub->add_option("--tolerance-mm", opt->pcf.tolerance_mm,
                   "End points closer than this are one joint, mm")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(Decimal(0.001, 100, End::kClosed, End::kClosed, "mm"));
   sub->add_flag("--list", opt->list, "List pipelines, open ends and junctions, and the route chosen; write nothing");
   sub->callback([opt, run] { *run = [opt] { return RunImport(*opt); }; });
 }

@@ -125,7 +125,7 @@ int RunInfo(const InfoOptions& opt) {
       out = nlohmann::json::array();
       for (const auto& r : routes) out.push_back(InfoJson(r));
     }
-    std::cout << out.dump(2) << "\n";
+    PrintJson(out);
   } else {
     for (size_t i = 0; i < routes.size(); ++i) {
       if (i) std::cout << "\n";

@@ -2,6 +2,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "core/files.h"
 
 #ifndef PIPECLIMB_VERSION
 #define PIPECLIMB_VERSION "unknown"
@@ -9,6 +10,8 @@
 
 int main(int argc, char** argv) {
   using namespace pipeclimb::cli;
+  // Before any thread starts: SIGINT/SIGTERM/SIGHUP remove temporary outputs, then exit.
+  pipeclimb::files::InstallSignalCleanup();
   CLI::App app{
       "pipeclimb: route geometry, track paths, clearance checks and reports for in-pipe "
       "climbing robots of the Modular Pipe Climber III kind."};

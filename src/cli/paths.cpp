@@ -5,6 +5,9 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "cli/options.h"
+#include "core/json_dump.h"
+#include "core/limits.h"
 #include "kinematics/paths.h"
 
 namespace pipeclimb::cli {
@@ -99,14 +102,15 @@ void WriteIndented(std::ostream& os, const std::string& text, int indent) {
 // The document as nlohmann's dump(2) would print it, but streamed one orientation at a time, so
 // a 10,000-fitting route's --mu all (870 MB of JSON) never sits in memory as one tree.
 void StreamJson(const NetworkPaths& np, const robot::Robot& robot, std::ostream& os, int indent) {
-  const std::string head = ToJson(np, robot).dump(2);
+  const std::string head = DumpJson(ToJson(np, robot), 2);
   const std::string mark = "\"orientations\": \"" + std::string(kOrientationsMark) + "\"";
   const size_t at = head.find(mark);
   WriteIndented(os, head.substr(0, at) + "\"orientations\": [", indent);
   os << "\n";
   for (size_t i = 0; i < np.orientations.size(); ++i) {
-    WriteIndented(os, OrientationJson(np, np.orientations[i]).dump(2), indent + 4);
+    WriteIndented(os, DumpJson(OrientationJson(np, np.orientations[i]), 2), indent + 4);
     os << (i + 1 < np.orientations.size() ? ",\n" : "\n");
+    CheckStdout();
   }
   os << std::string(indent + 2, ' ') << "]";
   const std::string rest = head.substr(at + mark.size());  // ",\n  \"robot\": ...\n}"
@@ -169,12 +173,10 @@ int RunPaths(const PathsOptions& opt) {
   std::vector<NetworkPaths> all;
   for (const auto& path : opt.networks) {
     network::Route route = LoadRoute(path);
-    kinematics::Timeline tl;
-    try {
-      tl = kinematics::MakeTimeline(route, robot);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(path, {}, "route", e.what());
-    }
+    kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+    CheckLimit(static_cast<double>(mus.size()) * route.network().fittings.size(),
+               limits::kMaxPathRecords, "--mu", "orientations x fittings of " + path,
+               "fewer orientations");
     NetworkPaths np{std::move(route), tl, {}, 0};
     for (double mu : mus) {
       np.orientations.push_back(kinematics::ComputePaths(np.route, robot, np.timeline, mu));
@@ -217,7 +219,8 @@ void SetupPaths(CLI::App& app, Runner* run) {
   sub->add_option("networks", opt->networks, "Network files")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations in degrees, comma-separated, or \"all\" (0..119 at 1°); default 0,30,60");
-  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees");
+  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
+      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
   sub->add_flag("--json", opt->json, "JSON (pipeclimb-paths/1)");
   sub->add_flag("--csv", opt->csv, "CSV, one row per orientation, fitting and track");
   sub->callback([opt, run] { *run = [opt] { return RunPaths(*opt); }; });

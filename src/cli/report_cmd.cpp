@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "cli/options.h"
 #include "report/report.h"
 
 #ifndef PIPECLIMB_VERSION
@@ -39,12 +40,13 @@ int RunReport(const ReportCmdOptions& opt) {
   try {
     res = report::WriteReport(robot, ro, &Progress);
   } catch (const std::filesystem::filesystem_error& e) {
-    throw OutputError(std::string("cannot write the report: ") + e.what());
-  } catch (const std::runtime_error& e) {
-    throw OutputError(std::string("cannot write the report: ") + e.what());
+    throw OutputError(std::string("cannot write the report: ") + e.code().message() + " (" +
+                      e.path1().string() + ")");
   }
   std::cout << opt.out << "/index.html: " << res.networks << " networks, " << res.failed_verdicts
-            << " failing a verdict, " << res.invalid << " invalid\n";
+            << " failing a verdict, " << res.invalid << " invalid, " << res.internal
+            << " failed inside pipeclimb\n";
+  if (res.internal) return kInternal;
   if (res.invalid) return kInvalidInput;
   return res.failed_verdicts ? kCheckFailed : kOk;
 }
@@ -55,12 +57,12 @@ void SetupReport(CLI::App& app, Runner* run) {
   auto opt = std::make_shared<ReportCmdOptions>();
   CLI::App* sub = app.add_subcommand("report", "Batch HTML report over networks: index.html and a page per network");
   sub->add_option("networks", opt->networks, "Network files")->required();
-  sub->add_option("--out", opt->out, "Report folder (default out/report); replaced whole when the new report is complete");
+  sub->add_option("--out", opt->out, "Report folder (default out/report): missing, empty, or one pipeclimb wrote; replaced whole when the new report is complete");
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations for the speed tables (default 0,30,60)");
-  sub->add_option("--jobs", opt->jobs, "Networks analysed in parallel (default: the core count)")->check(CLI::Range(1, 256));
-  sub->add_option("--render-mu", opt->render_mu, "Orientation of the pictures and the simulation (default 30)")->check(CLI::Range(-360.0, 360.0));
-  sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")->check(CLI::Range(1, 1000));
+  sub->add_option("--jobs", opt->jobs, "Networks analysed in parallel (default: the core count)")->check(Whole(1, 256));
+  sub->add_option("--render-mu", opt->render_mu, "Orientation of the pictures and the simulation (default 30)")->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
+  sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")->check(Whole(1, 1000));
   sub->callback([opt, run] { *run = [opt] { return RunReport(*opt); }; });
 }
 

@@ -18,7 +18,7 @@ void SetupRobot(CLI::App& app, Runner* run) {
   show->callback([robot_file, run] {
     *run = [robot_file] {
       robot::Robot r = LoadRobotOption(*robot_file);
-      std::cout << robot::RobotToJson(r).dump(2) << "\n";
+      PrintJson(robot::RobotToJson(r));
       return kOk;
     };
   });

@@ -6,6 +6,9 @@
 
 #include "cli/analysis_common.h"
 #include "cli/commands.h"
+#include "cli/options.h"
+#include "core/limits.h"
+#include "kinematics/paths.h"
 #include "dynamics/simulate.h"
 
 namespace pipeclimb::cli {
@@ -26,8 +29,7 @@ struct SimulateOptions {
   WallOptions wall;
 };
 
-std::string SeriesCsv(const dynamics::SimResult& r) {
-  std::ostringstream os;
+void WriteSeriesCsv(const dynamics::SimResult& r, std::ostream& os) {
   os.precision(8);
   os << "t_s,s_mm,v_mm_s";
   for (char id : {'A', 'B', 'C'})
@@ -39,7 +41,6 @@ std::string SeriesCsv(const dynamics::SimResult& r) {
       os << "," << s.u_mm_s[i] << "," << s.g_mm_s[i] << "," << s.slip_mm_s[i] << "," << s.force_n[i] << "," << s.normal_n[i];
     os << "," << s.motor_torque_nm << "," << s.motor_power_w << "," << s.motor_rpm << "\n";
   }
-  return os.str();
 }
 
 nlohmann::json SummaryJson(const dynamics::SimSummary& s) {
@@ -65,13 +66,18 @@ nlohmann::json SummaryJson(const dynamics::SimSummary& s) {
 }
 
 int RunSimulate(const SimulateOptions& opt) {
-  if (!(opt.dt_ms > 0)) throw InputError("command line", {}, "--dt-ms", "must be positive");
   if (opt.compare && !opt.csv.empty()) throw InputError("command line", {}, "--csv", "--csv writes one drive's series; not with --compare");
   int z = opt.cascade_z == "A" ? 0 : opt.cascade_z == "B" ? 1 : 2;
   robot::Robot robot = LoadRobotOption(opt.robot);
-  if (!opt.csv.empty()) CheckWritable(opt.csv, "--csv");
+  CheckOutputFiles({{"--csv", opt.csv}}, {opt.network, opt.robot});
   AnalysedRoute ar(opt.network, opt.wall);
-  CheckRouteFitsRobot(ar.route, robot);
+  {
+    const kinematics::Timeline tl = kinematics::MakeTimeline(ar.route, robot);  // route fits robot
+    const double limit_s = dynamics::SimOptions{}.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
+    CheckLimit(limit_s / (1e-3 * opt.dt_ms), limits::kMaxSimulationSteps, "--dt-ms",
+               "integrator steps over the " + Fixed(limit_s, 1) + " s time limit",
+               "use a larger --dt-ms");
+  }
   std::vector<dynamics::Layout> layouts;
   if (opt.compare)
     layouts = {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled};
@@ -90,7 +96,11 @@ int RunSimulate(const SimulateOptions& opt) {
       throw InputError("command line", {}, "--motor", "dc is not for the scheduled drive (three speed-controlled motors)");
     results.push_back(dynamics::Simulate(ar.route, robot, *ar.wall, opt.mu_deg, so));
   }
-  if (!opt.csv.empty()) WriteFileAtomic(opt.csv, SeriesCsv(results.front()));
+  if (!opt.csv.empty()) {
+    files::AtomicFile file(opt.csv);
+    WriteSeriesCsv(results.front(), file.out());
+    file.Commit();
+  }
   const network::Network& net = ar.route.network();
   if (opt.json) {
     nlohmann::json j;
@@ -107,7 +117,7 @@ int RunSimulate(const SimulateOptions& opt) {
       j["drive"] = std::string(dynamics::ToString(layouts[0]));
       j["summary"] = SummaryJson(results[0].summary);
     }
-    std::cout << j.dump(2) << "\n";
+    PrintJson(j);
     return kOk;
   }
   std::cout << net.name << "  (" << net.file << "), mu = " << Fixed(opt.mu_deg, 1) << " deg, step "
@@ -146,14 +156,14 @@ void SetupSimulate(CLI::App& app, Runner* run) {
                   "forces, motor torque and power; traverse time and the energy balance");
   sub->add_option("network", opt->network, "Network file")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
-  sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 0)")->check(CLI::Range(-360.0, 360.0));
+  sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 0)")->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
   sub->add_option("--drive", opt->drive, "Drive layout: 3ood (default), cascade, locked, scheduled")
       ->check(CLI::IsMember({"3ood", "cascade", "locked", "scheduled"}));
   sub->add_option("--cascade-z", opt->cascade_z, "Cascade: the track on the first differential's own output (A, B, C)")
       ->check(CLI::IsMember({"A", "B", "C"}));
   sub->add_option("--design-mu", opt->design_mu_deg, "Scheduled: the orientation its speeds were computed for, degrees")
-      ->check(CLI::Range(-360.0, 360.0));
-  sub->add_option("--dt-ms", opt->dt_ms, "Integrator step, ms (default 10)")->check(CLI::Range(0.01, 1000.0));
+      ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
+  sub->add_option("--dt-ms", opt->dt_ms, "Integrator step, ms (default 10)")->check(Decimal(0.01, 1000, End::kClosed, End::kClosed, "ms"));
   sub->add_option("--csv", opt->csv, "Write the time series to this CSV file");
   sub->add_flag("--json", opt->json, "JSON summary");
   sub->add_option("--motor", opt->motor, "Motor: speed (a speed source at the robot's input_rpm, default) or dc (the robot's DC motor line; the scheduled drive keeps its speed-controlled motors)")

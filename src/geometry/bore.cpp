@@ -1,6 +1,11 @@
 // The only translation unit that includes CGAL (STYLE.md): bore meshes, AABB tree, mesh IO.
 #include "geometry/bore.h"
 
+#include "core/errors.h"
+#include "core/files.h"
+#include "core/limits.h"
+#include "core/text.h"
+
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
@@ -495,6 +500,20 @@ Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Imp
   double half = 0.5 * options.tolerance_mm;
   double dth = 2 * std::acos(std::max(-1.0, 1 - half / r_max));
   impl_->n = std::max(8, static_cast<int>(std::ceil(2 * M_PI / std::min(dth, M_PI / 4))));
+  // Bound the work before doing it: two triangles per ring vertex and ring.
+  double rings = static_cast<double>(route.joints().size());
+  for (const auto& seg : route.segments())
+    if (seg.kind == network::Segment::Kind::kArc) rings += impl_->ArcSteps(seg);
+  for (const auto& f : route.network().fittings)
+    if (f.type == FittingType::kCap || f.type == FittingType::kTee)
+      rings += 2 + 0.5 * M_PI / std::sqrt(4 * options.tolerance_mm / f.pipe.bore_radius_mm());
+  const double faces = 2.0 * impl_->n * rings;
+  if (faces > limits::kMaxMeshFaces)
+    throw InputError(route.network().file, {}, "",
+                     "the bore mesh at a tessellation tolerance of " +
+                         text::ShownNumber(options.tolerance_mm) + " mm would have about " +
+                         text::ShownNumber(std::round(faces)) + " triangles (allowed: at most " +
+                         text::ShownNumber(limits::kMaxMeshFaces) + "; use a larger tolerance)");
   impl_->route_mesh = impl_->BuildRouteMesh();
   for (size_t i = 0; i < route.fittings().size(); ++i)
     impl_->fitting_trees.push_back(std::make_unique<Impl::FittingTree>());
@@ -583,29 +602,26 @@ void Bore::Write(const std::string& path) const {
   std::string allowed;
   if (!SupportedMeshPath(path, &allowed))
     throw std::invalid_argument(path + ": unsupported mesh format (allowed: " + allowed + ")");
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path tmp = target.parent_path() /
-                 ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
-                  target.extension().string());
   // A plain copy without the bool property (not every writer handles it).
   Mesh out;
   {
     Mesh full = ToSurfaceMesh(impl_->route_mesh);
-    CGAL::copy_face_graph(full, out);  // without the properties (not every writer handles bool)
+    CGAL::copy_face_graph(full, out);
   }
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   // Binary STL stores float32, which merges the corefined tee's close vertices: STL is written
   // as ASCII with full precision; PLY stays binary (doubles).
-  const bool stl = target.extension() == ".stl" || target.extension() == ".STL";
-  bool ok = CGAL::IO::write_polygon_mesh(
-      tmp.string(), out,
-      CGAL::parameters::stream_precision(17).use_binary_mode(!stl));
-  std::error_code ec;
-  if (ok) fs::rename(tmp, target, ec);
-  if (!ok || ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error(path + ": cannot write the mesh");
-  }
+  files::AtomicFile file(path);
+  std::ostream& os = file.out();
+  os.precision(17);
+  const auto np = CGAL::parameters::stream_precision(17).use_binary_mode(ext != ".stl");
+  bool ok = ext == ".ply"   ? CGAL::IO::write_PLY(os, out, np)
+            : ext == ".stl" ? CGAL::IO::write_STL(os, out, np)
+            : ext == ".off" ? CGAL::IO::write_OFF(os, out, np)
+                            : CGAL::IO::write_OBJ(os, out, np);
+  if (!ok) throw OutputError("cannot write the mesh " + path);
+  file.Commit();
 }
 
 MeshStats Bore::ReadStats(const std::string& path) {

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/errors.h"
+#include "core/text.h"
+
 namespace pipeclimb::kinematics {
 
 using network::Segment;
@@ -39,9 +42,12 @@ Timeline MakeTimeline(const network::Route& route, const robot::Robot& robot) {
     t.end_s_mm = route.fittings().back().s0 + last.length_mm - head - 0.5 * robot.robot_length_mm;
   }
   if (t.end_s_mm < t.start_s_mm)
-    throw std::invalid_argument("the route (" + std::to_string(route.length()) +
-                                " mm) is shorter than the robot (" +
-                                std::to_string(robot.robot_length_mm) + " mm)");
+    throw InputError(route.network().file, {}, "route",
+                     "the route (" + text::ShownNumber(route.length()) +
+                         " mm of centreline) is too short for the robot (" +
+                         text::ShownNumber(robot.robot_length_mm) +
+                         " mm long): its body centre has no room to move (allowed: a route at "
+                         "least one robot length long)");
   t.traverse_time_s = (t.end_s_mm - t.start_s_mm) / t.body_speed_mm_s;
   return t;
 }

@@ -51,7 +51,7 @@ struct Timeline {
   double traverse_time_s = 0;
 };
 
-/// Throws std::invalid_argument if the route is shorter than the robot.
+/// Throws InputError (naming the network file) if the route is shorter than the robot.
 Timeline MakeTimeline(const network::Route& route, const robot::Robot& robot);
 
 /// Closed-form paths of the three tracks through every fitting for roll angle mu (degrees).

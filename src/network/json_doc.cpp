@@ -1,5 +1,8 @@
 #include "network/json_doc.h"
 
+#include "core/files.h"
+#include "core/limits.h"
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -239,20 +242,12 @@ std::string FieldName(const std::string& ptr) {
   return out;
 }
 
-JsonDoc JsonDoc::Load(const std::string& path) { return Parse(ReadTextFile(path), path); }
+JsonDoc JsonDoc::Load(const std::string& path, std::string_view what, std::size_t max_bytes) {
+  return Parse(files::ReadInputFile(path, what, max_bytes), path);
+}
 
 std::string ReadTextFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(path, {}, "", "is a directory, not a network file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path, {}, "", std::string("cannot open the file for reading (") +
-                                       std::strerror(errno) + ")");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, {}, "", "cannot read the file");
-  return ss.str();
+  return files::ReadInputFile(path, "network file", limits::kMaxNetworkBytes);
 }
 
 SourceLoc JsonDoc::LocOf(const std::string& pointer) const {

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 
-#include "network/errors.h"
+#include "core/errors.h"
 
 namespace pipeclimb::network {
 
@@ -17,8 +19,8 @@ class JsonDoc {
  public:
   /// Parses `text` (named `file` in messages). Throws InputError on a syntax error or a duplicate key.
   static JsonDoc Parse(const std::string& text, const std::string& file);
-  /// Reads and parses a file. Throws InputError if it cannot be read.
-  static JsonDoc Load(const std::string& path);
+  /// Reads (files::ReadInputFile: a regular file of at most `max_bytes`) and parses a file.
+  static JsonDoc Load(const std::string& path, std::string_view what, std::size_t max_bytes);
 
   const nlohmann::json& root() const { return root_; }
   const std::string& file() const { return file_; }
@@ -31,7 +33,7 @@ class JsonDoc {
   std::unordered_map<std::string, SourceLoc> locs_;
 };
 
-/// Reads a whole file (throws InputError naming the file when it cannot be read or is a folder).
+/// Reads a whole network or PCF file (at most limits::kMaxNetworkBytes; only a regular file).
 std::string ReadTextFile(const std::string& path);
 
 /// A JSON pointer as a field name for messages: "/route/3/angle_deg" -> "route[3].angle_deg".

@@ -91,10 +91,12 @@ class JsonReader {
     return d;
   }
 
-  double Length(const std::string& ptr, double max = kMaxLengthMm) const {
+  /// A length in mm within [min, max] (the default lower bound is a physically meaningful 0.01 mm).
+  double Length(const std::string& ptr, double max = kMaxLengthMm, double min = kMinLengthMm) const {
     double d = Number(ptr);
-    if (!(d > 0) || d > max)
-      Fail(ptr, reader_detail::Fmt(d) + " is outside the allowed range (0, " + reader_detail::Fmt(max) + "] mm");
+    if (!(d >= min) || d > max)
+      Fail(ptr, reader_detail::Fmt(d) + " is outside the allowed range [" + reader_detail::Fmt(min) + ", " +
+                    reader_detail::Fmt(max) + "] mm");
     return d;
   }
 

@@ -1,5 +1,6 @@
 #include "network/network.h"
 
+#include "core/limits.h"
 #include "network/json_reader.h"
 #include "network/pcf.h"
 
@@ -75,8 +76,8 @@ Pipe ReadPipe(const Reader& r, const std::string& ptr) {
     if (!od) r.Fail(ptr, "missing field \"od_mm\" (wall_mm needs od_mm)");
     if (!wall) r.Fail(ptr, "missing field \"wall_mm\" (od_mm needs wall_mm)");
     if (id) r.Fail(ptr + "/id_mm", "give od_mm + wall_mm or id_mm, not both");
-    p.od_mm = r.Length(ptr + "/od_mm", kMaxDiameterMm);
-    p.wall_mm = r.Length(ptr + "/wall_mm", kMaxDiameterMm);
+    p.od_mm = r.Length(ptr + "/od_mm", kMaxDiameterMm, kMinDiameterMm);
+    p.wall_mm = r.Length(ptr + "/wall_mm", kMaxDiameterMm, kMinWallMm);
     if (2 * p.wall_mm >= p.od_mm)
       r.Fail(ptr + "/wall_mm", Fmt(p.wall_mm) + " leaves no bore in od_mm " + Fmt(p.od_mm) +
                                    " (allowed: less than od_mm / 2 = " + Fmt(p.od_mm / 2) + ")");
@@ -85,7 +86,7 @@ Pipe ReadPipe(const Reader& r, const std::string& ptr) {
     return p;
   }
   if (id) {
-    p.id_mm = r.Length(ptr + "/id_mm", kMaxDiameterMm);
+    p.id_mm = r.Length(ptr + "/id_mm", kMaxDiameterMm, kMinDiameterMm);
     p.source = "explicit id_mm";
     return p;
   }
@@ -198,8 +199,9 @@ void ReadFitting(const Reader& r, const std::string& ptr, Fitting& f, const Pipe
     r.AllowOnly(ptr, {"type", "angle_deg", "radius_d", "radius_mm", "toward", "pipe", "source"}, what);
     r.Require(ptr, "angle_deg", what);
     f.angle_deg = r.Number(ptr + "/angle_deg");
-    if (!(f.angle_deg > 0) || f.angle_deg > 180)
-      r.Fail(ptr + "/angle_deg", Fmt(f.angle_deg) + " is outside (0, 180]");
+    if (!(f.angle_deg >= kMinBendDeg) || f.angle_deg > 180)
+      r.Fail(ptr + "/angle_deg", Fmt(f.angle_deg) + " is outside the allowed range [" +
+                                     Fmt(kMinBendDeg) + ", 180] degrees");
     const bool d = r.Has(ptr, "radius_d"), mm = r.Has(ptr, "radius_mm");
     if (d && mm) r.Fail(ptr + "/radius_mm", "give \"radius_d\" or \"radius_mm\", not both");
     if (!d && !mm) r.Fail(ptr, "missing field \"radius_d\" or \"radius_mm\" (required for a bend)");
@@ -412,6 +414,9 @@ Network ReadNetwork(const JsonDoc& doc) {
   const json& route = r.At("/route");
   if (!route.is_array()) r.Fail("/route", Shown(route) + " is " + TypeName(route) + "; expected an array of fittings");
   if (route.empty()) r.Fail("/route", "is empty (a route needs at least one fitting)");
+  if (route.size() > static_cast<size_t>(limits::kMaxFittings))
+    r.Fail("/route", "has " + std::to_string(route.size()) + " fittings (allowed: at most " +
+                         std::to_string(limits::kMaxFittings) + ")");
   Pipe current = net.pipe;
   for (size_t i = 0; i < route.size(); ++i) {
     const std::string ptr = "/route/" + std::to_string(i);

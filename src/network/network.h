@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "network/errors.h"
+#include "core/errors.h"
 #include "network/json_doc.h"
 #include "standards/standards.h"
 
@@ -101,6 +101,10 @@ Network LoadNetwork(const std::string& path);
 /// Limits for "absurd" input (documented in the README).
 inline constexpr double kMaxLengthMm = 1.0e6;     ///< one fitting at most 1 km
 inline constexpr double kMaxDiameterMm = 5000.0;  ///< bores up to 5 m
-inline constexpr double kMaxCoordinateMm = 1.0e8;
+inline constexpr double kMaxCoordinateMm = 1.0e8;  ///< every point of the route
+inline constexpr double kMinLengthMm = 0.01;      ///< a fitting's length, at least 10 µm
+inline constexpr double kMinDiameterMm = 1.0;     ///< bores and outside diameters
+inline constexpr double kMinWallMm = 0.01;
+inline constexpr double kMinBendDeg = 0.01;       ///< a bend turns at least this much
 
 }  // namespace pipeclimb::network

@@ -1,5 +1,7 @@
 #include "network/pcf.h"
 
+#include "core/text.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -21,6 +23,8 @@ namespace {
 using json = nlohmann::ordered_json;
 
 std::string Num(double v, int decimals = 2) {
+  // Absurd magnitudes are shown in 10 significant digits, never as hundreds of them.
+  if (!std::isfinite(v) || std::abs(v) >= 1e12) return text::ShownNumber(v);
   std::ostringstream os;
   os.setf(std::ios::fixed);
   os.precision(decimals);
@@ -1237,7 +1241,7 @@ class Importer {
     int line = pend_lines_.empty() ? 0 : pend_lines_.front();
     double cursor = 0;
     auto pipe_piece = [&](double len) {
-      if (len <= 1e-3) return;
+      if (len < kMinLengthMm) return;  // within the joint tolerance: no fitting of 10 µm
       json f = {{"type", "pipe"}, {"length_mm", Round6(len)}};
       WithPipe(f, pend_pipe_);
       AddFitting(std::move(f), line, src);
@@ -1514,7 +1518,7 @@ class Importer {
     else if (-delta > 1e-3)
       Extend(current_pipe_for_gap(pipe), -delta, c.line);
     Flush();
-    if (deg < 1e-3) return;
+    if (deg < kMinBendDeg) return;  // a turn this small is a straight
     json f = {{"type", "bend"}, {"angle_deg", Round6(std::min(deg, 180.0))}, {"radius_mm", Round6(R)},
               {"toward", VecJ(bh, 9)}};
     WithPipe(f, pipe);

@@ -240,6 +240,12 @@ void Route::Build() {
     }
     g.segment_count = static_cast<int>(segments_.size()) - g.first_segment;
     g.s1 = s;
+    // Every point of the route within the coordinate limit, not only the start.
+    for (const Vec3& q : {p, Vec3(g.tee_center + f.outlet_mm * g.branch_dir)})
+      if (q.cwiseAbs().maxCoeff() > kMaxCoordinateMm)
+        throw InputError(net_.file, f.loc, "route[" + std::to_string(f.index) + "]",
+                         "reaches " + FmtVec(q) + " mm, beyond the allowed range [-1e8, 1e8] mm "
+                         "of every co-ordinate");
     fittings_.push_back(g);
     joints_.push_back({s, p, F, r_out});
   }

@@ -1,5 +1,9 @@
 #include "render/chart.h"
 
+#include "core/errors.h"
+#include "core/files.h"
+#include "render/png_write.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -172,13 +176,18 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     text(s.name, {box_left + static_cast<int>(32 * scale), ly}, 13 * scale, cv::Scalar(20, 20, 20));
     ly += static_cast<int>(20 * scale);
   }
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path tmp = target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + ".png");
-  if (!cv::imwrite(tmp.string(), img)) throw std::runtime_error("cannot write " + path);
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) throw std::runtime_error("cannot write " + path + " (" + ec.message() + ")");
+  WritePngFile(img, path);
+}
+
+void WritePngFile(const cv::Mat& img, const std::string& path) {
+  std::vector<unsigned char> png;
+  bool ok = false;
+  try {
+    ok = cv::imencode(".png", img, png);
+  } catch (const cv::Exception&) {
+  }
+  if (!ok) throw OutputError("cannot encode " + path + " as PNG");
+  files::WriteFileAtomic(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 }  // namespace pipeclimb::render

@@ -20,6 +20,8 @@
 #include "kinematics/paths.h"
 #include "render/chart.h"
 #include "render/render.h"
+#include "core/errors.h"
+#include "render/png_write.h"
 
 namespace pipeclimb::render {
 namespace {
@@ -231,9 +233,7 @@ std::string Num(int i) {
   return os.str();
 }
 
-void WritePng(const cv::Mat& img, const std::filesystem::path& path) {
-  if (!cv::imwrite(path.string(), img)) throw std::runtime_error("cannot write " + path.string());
-}
+void WritePng(const cv::Mat& img, const std::filesystem::path& path) { WritePngFile(img, path.string()); }
 
 }  // namespace
 
@@ -299,7 +299,7 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
   namespace fs = std::filesystem;
   RenderOutputs out;
   const fs::path dir(opt.out_dir);
-  fs::create_directories(dir);
+  fs::create_directory(dir);
   analysis::PoseSolver solver(route, robot, wall);
   kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
   cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
@@ -338,7 +338,7 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
   }
 
   if (opt.frame_images || opt.video) {
-    fs::create_directories(dir / "frames");
+    fs::create_directory(dir / "frames");
     cv::VideoWriter video;
     const fs::path vid = dir / "traverse.webm";
     if (opt.video) {
@@ -381,6 +381,8 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
     out.frame_seconds = total / std::max(1, opt.frames);
     if (opt.video) {
       video.release();
+      std::error_code ec;
+      if (fs::file_size(vid, ec) == 0 || ec) throw OutputError("cannot write " + vid.string());
       out.files.push_back("traverse.webm");
     }
   }
@@ -388,7 +390,7 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
   }  // OSMesa done
 
   if (opt.charts) {
-    fs::create_directories(dir / "charts");
+    fs::create_directory(dir / "charts");
     std::vector<Band> bands;
     for (const auto& g : route.fittings())
       bands.push_back({g.s0, g.s1, std::to_string(g.index) + " " + std::string(network::ToString(route.network().fittings[g.index].type))});
@@ -507,7 +509,7 @@ RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& rob
     charts.push_back({"speed_ratio_sweep", sweep});
     charts.push_back({"path_length_sweep", length});
     // Each chart at report size and at print size (twice the pixels, same layout).
-    fs::create_directories(dir / "charts" / "print");
+    fs::create_directory(dir / "charts" / "print");
     for (auto& [name, spec] : charts) {
       WriteChartPng(spec, (dir / "charts" / (name + ".png")).string());
       out.files.push_back("charts/" + name + ".png");

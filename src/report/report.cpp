@@ -1,7 +1,5 @@
 #include "report/report.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -14,6 +12,10 @@
 #include <thread>
 
 #include "analysis/envelope.h"
+#include "core/errors.h"
+#include "core/files.h"
+#include "core/json_dump.h"
+#include "core/text.h"
 #include "dynamics/simulate.h"
 #include "geometry/bore.h"
 #include "kinematics/paths.h"
@@ -44,18 +46,14 @@ std::string F(double v, int d) {
   return os.str();
 }
 
-void WriteText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
+void WriteText(const fs::path& p, const std::string& text) { files::WriteFileAtomic(p.string(), text); }
 
 std::mutex g_progress_mutex;
 
 struct Row {
   std::string slug, name, file, pipe, fittings, length, traverse, verdict, verdict_class, worst;
   bool thumb = false;
-  bool failed = false, invalid = false;
+  bool failed = false, invalid = false, internal = false;
 };
 
 std::string Render(std::string_view tmpl, const data& d) {
@@ -72,9 +70,9 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
   row.slug = slug;
   row.file = path;
   row.name = fs::path(path).stem().string();
-  fs::create_directories(dir);
+  fs::create_directory(dir);
   data page;
-  page.set("file", path);
+  page.set("file", text::ValidUtf8(path));
   page.set("robot", robot.name);
   try {
     say("reading");
@@ -84,7 +82,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     row.pipe = net.pipe.Describe();
     row.fittings = std::to_string(net.fittings.size());
     row.length = F(route.length(), 1) + " mm";
-    page.set("name", net.name);
+    page.set("name", text::ValidUtf8(net.name));
     page.set("description", net.description);
     page.set("pipe", row.pipe);
     page.set("fittings", row.fittings);
@@ -112,7 +110,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     list warnings;
     for (const auto& w : net.warnings) warnings.push_back(w.ToString());
     page.set("warnings", warnings);
-    WriteText(dir / "info.json", info.dump(2));
+    WriteText(dir / "info.json", DumpJson(info, 2));
     // Paths: the orientations asked and the worst of a 1° sweep.
     say("paths");
     page.set("body_speed", F(tl.body_speed_mm_s, 2) + " mm/s");
@@ -157,7 +155,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
           csv << op.mu_deg << "," << f.index << "," << network::ToString(net.fittings[f.index].type) << "," << F(f.centerline_mm, 4) << ","
               << static_cast<char>('A' + i) << "," << F(f.tracks[i].path_mm, 4) << "," << F(f.tracks[i].speed_ratio, 6) << "," << F(f.tracks[i].speed_mm_s, 4) << "\n";
     page.set("orientations", orientations);
-    WriteText(dir / "paths.json", pj.dump(1));
+    WriteText(dir / "paths.json", DumpJson(pj, 1));
     WriteText(dir / "paths.csv", csv.str());
     // Bore, wall model, verdicts.
     say("mesh");
@@ -191,7 +189,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
                               {"unit", v.unit}, {"mu_deg", v.mu_deg}, {"where", {{"index", v.index}, {"type", v.type}, {"s_mm", v.s_mm}}}, {"message", v.message}});
     }
     page.set("checks", checks);
-    WriteText(dir / "check.json", cj.dump(2));
+    WriteText(dir / "check.json", DumpJson(cj, 2));
     row.failed = failed;
     row.verdict = failed ? "FAIL" : (warns ? "PASS (warnings)" : "PASS");
     row.verdict_class = failed ? "fail" : (warns ? "warn" : "pass");
@@ -250,7 +248,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     row.traverse = traverse3;
     page.set("drives", drives);
     page.set("render_mu", F(opt.render_mu_deg, 0));
-    WriteText(dir / "simulate.json", sj.dump(2));
+    WriteText(dir / "simulate.json", DumpJson(sj, 2));
     list drive_charts;
     for (const char* d : {"3ood", "cascade", "locked", "scheduled"})
       for (const char* what : {"track_speeds_", "slip_"}) {
@@ -348,9 +346,19 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     row.invalid = true;
     row.verdict = "INVALID";
     row.verdict_class = "error";
-    row.worst = e.what();
+    row.worst = text::ValidUtf8(e.what());
     page.set("name", row.name);
-    page.set("error", std::string(e.what()));
+    page.set("error", row.worst);
+  } catch (const OutputError&) {
+    throw;  // the report as a whole cannot be written
+  } catch (const std::exception& e) {
+    // A bug or an exhausted resource: this network's error row and page, never a crash.
+    row.internal = true;
+    row.verdict = "ERROR";
+    row.verdict_class = "error";
+    row.worst = "internal error: " + text::ValidUtf8(e.what());
+    page.set("name", row.name);
+    page.set("error", row.worst);
   }
   WriteText(dir / "index.html", Render(embedded::network_mustache(), page));
   return row;
@@ -369,12 +377,10 @@ std::string Slug(const std::string& path) {
 }
 
 ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& opt, void (*progress)(const std::string&)) {
-  const fs::path target(opt.out_dir);
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  const fs::path tmp = parent / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  // The output folder's rule is checked before any work (InputError: nothing is touched).
+  std::vector<std::string> inputs = opt.networks;
+  inputs.push_back(robot.file);
+  const files::OutputDir out(opt.out_dir, "--out", inputs);
   // Unique slugs.
   std::vector<std::string> slugs;
   for (const auto& p : opt.networks) {
@@ -382,64 +388,74 @@ ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& opt, vo
     for (int k = 2; std::find(slugs.begin(), slugs.end(), u) != slugs.end(); ++k) u = s + "-" + std::to_string(k);
     slugs.push_back(u);
   }
-  std::vector<Row> rows(opt.networks.size());
-  std::atomic<size_t> next{0}, done{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < opt.networks.size();) {
-      auto say = [&](const std::string& stage) {
-        if (!progress) return;
-        std::lock_guard<std::mutex> lock(g_progress_mutex);
-        progress("[" + std::to_string(done.load()) + "/" + std::to_string(opt.networks.size()) + " done] " + opt.networks[i] + ": " + stage);
-      };
-      rows[i] = BuildNetwork(opt.networks[i], slugs[i], robot, opt, tmp / slugs[i], say);
-      ++done;
-      say(rows[i].invalid ? "invalid input" : rows[i].verdict);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < std::max(1, std::min<int>(opt.jobs, static_cast<int>(opt.networks.size()))); ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
   ReportResult res;
-  res.networks = static_cast<int>(rows.size());
-  data index;
-  list rl;
-  for (const Row& r : rows) {
-    res.failed_verdicts += r.failed;
-    res.invalid += r.invalid;
-    data d;
-    d.set("slug", r.slug);
-    d.set("name", r.name);
-    d.set("file", r.file);
-    d.set("pipe", r.pipe);
-    d.set("fittings", r.fittings);
-    d.set("length", r.length);
-    d.set("traverse", r.traverse);
-    d.set("verdict", r.verdict);
-    d.set("verdict_class", r.verdict_class);
-    d.set("worst", r.worst);
-    d.set("thumb", r.thumb);
-    rl.push_back(d);
-  }
-  index.set("rows", rl);
-  index.set("count", std::to_string(rows.size()));
-  index.set("robot", robot.name);
-  std::string mus;
-  for (double m : opt.mus) mus += (mus.empty() ? "" : ", ") + F(m, 0) + "°";
-  index.set("mus", mus);
-  index.set("version", opt.version);
-  const int pass = res.networks - res.failed_verdicts - res.invalid;
-  index.set("overall_class", res.failed_verdicts || res.invalid ? "fail" : "pass");
-  index.set("overall_text", std::to_string(pass) + " of " + std::to_string(res.networks) + " networks pass; " +
-                                std::to_string(res.failed_verdicts) + " fail a verdict; " + std::to_string(res.invalid) + " could not be read.");
-  WriteText(tmp / "index.html", Render(embedded::index_mustache(), index));
-  WriteText(tmp / "style.css", std::string(embedded::style_css()));
-  // Move into place: the old report stays whole until the new one is complete.
-  const fs::path old = parent / ("." + target.filename().string() + ".old" + std::to_string(::getpid()));
-  std::error_code ec;
-  // symlink_status: a symlink at --out is moved aside itself, never followed.
-  if (fs::exists(fs::symlink_status(target))) fs::rename(target, old);
-  fs::rename(tmp, target);
-  fs::remove_all(old, ec);
+  out.Build([&](const std::string& tmp_dir) {
+    const fs::path tmp(tmp_dir);
+    std::vector<Row> rows(opt.networks.size());
+    std::atomic<size_t> next{0}, done{0};
+    std::mutex failure_mutex;
+    std::exception_ptr failure;  // an output that could not be written stops the whole report
+    auto worker = [&] {
+      for (size_t i; (i = next++) < opt.networks.size();) {
+        {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (failure) return;
+        }
+        auto say = [&](const std::string& stage) {
+          if (!progress) return;
+          std::lock_guard<std::mutex> lock(g_progress_mutex);
+          progress("[" + std::to_string(done.load()) + "/" + std::to_string(opt.networks.size()) + " done] " + opt.networks[i] + ": " + stage);
+        };
+        try {
+          rows[i] = BuildNetwork(opt.networks[i], slugs[i], robot, opt, tmp / slugs[i], say);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          return;
+        }
+        ++done;
+        say(rows[i].invalid ? "invalid input" : rows[i].verdict);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 0; k < std::max(1, std::min<int>(opt.jobs, static_cast<int>(opt.networks.size()))); ++k) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    res.networks = static_cast<int>(rows.size());
+    data index;
+    list rl;
+    for (const Row& r : rows) {
+      res.failed_verdicts += r.failed;
+      res.invalid += r.invalid;
+      res.internal += r.internal;
+      data d;
+      d.set("slug", r.slug);
+      d.set("name", text::ValidUtf8(r.name));
+      d.set("file", text::ValidUtf8(r.file));
+      d.set("pipe", r.pipe);
+      d.set("fittings", r.fittings);
+      d.set("length", r.length);
+      d.set("traverse", r.traverse);
+      d.set("verdict", r.verdict);
+      d.set("verdict_class", r.verdict_class);
+      d.set("worst", r.worst);
+      d.set("thumb", r.thumb);
+      rl.push_back(d);
+    }
+    index.set("rows", rl);
+    index.set("count", std::to_string(rows.size()));
+    index.set("robot", robot.name);
+    std::string mus;
+    for (double m : opt.mus) mus += (mus.empty() ? "" : ", ") + F(m, 0) + "°";
+    index.set("mus", mus);
+    index.set("version", opt.version);
+    const int pass = res.networks - res.failed_verdicts - res.invalid - res.internal;
+    index.set("overall_class", res.failed_verdicts || res.invalid || res.internal ? "fail" : "pass");
+    index.set("overall_text", std::to_string(pass) + " of " + std::to_string(res.networks) + " networks pass; " +
+                                  std::to_string(res.failed_verdicts) + " fail a verdict; " + std::to_string(res.invalid + res.internal) + " could not be analysed.");
+    WriteText(tmp / "index.html", Render(embedded::index_mustache(), index));
+    WriteText(tmp / "style.css", std::string(embedded::style_css()));
+  });
   return res;
 }
 

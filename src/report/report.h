@@ -25,10 +25,13 @@ struct ReportResult {
   int networks = 0;
   int failed_verdicts = 0;  ///< networks whose check failed
   int invalid = 0;          ///< networks whose input was invalid (an error row and page)
+  int internal = 0;         ///< networks that failed inside pipeclimb (an error row and page)
 };
 
-/// Writes the report. Progress goes to `progress` (one line per network and stage) when given.
-/// Throws std::runtime_error if the report folder cannot be written.
+/// Writes the report into `options.out_dir` under files::OutputDir's rule (checked first: an
+/// InputError touches nothing). Progress goes to `progress` (one line per network and stage) when
+/// given. A network that cannot be read, or fails inside, gets an error row and page; an output
+/// that cannot be written (OutputError) stops the report and leaves the old folder as it was.
 ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& options,
                          void (*progress)(const std::string&) = nullptr);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/limits.h"
 #include "network/json_reader.h"
 
 namespace pipeclimb::robot {
@@ -11,54 +12,55 @@ namespace {
 using network::JsonReader;
 namespace reader_detail = network::reader_detail;
 
-// One numeric field: where it lives in the file, its member, its allowed range and its source.
+// One numeric field: where it lives in the file, its member, its allowed range [lo, hi] and its
+// source. The lower bounds are physically meaningful (a 10 g robot, a 0.01 N/mm spring), not just
+// "positive": a value of 1e-300 would pass "> 0" and make every result meaningless.
 struct Field {
   const char* key;  // "section.name"
   double Robot::*member;
-  double lo, hi;  // allowed (lo, hi], or [lo, hi] when zero_ok
+  double lo, hi;
   const char* source;
-  bool zero_ok = false;
 };
 
 const Field kFields[] = {
-    {"drive.input_rpm", &Robot::input_rpm, 0, 10000, "paper: omega_u = 120 rpm at the input U"},
-    {"drive.reduction_k", &Robot::reduction_k, 0, 1000, "paper: worm gear ratio 1/k = 1/20"},
-    {"drive.output_ratio_j", &Robot::output_ratio_j, 0, 1000, "paper: j = 2 (2:1)"},
-    {"drive.sprocket_diameter_mm", &Robot::sprocket_diameter_mm, 0, 1000, "paper: D_s = 80 mm"},
-    {"geometry.robot_length_mm", &Robot::robot_length_mm, 0, 10000, "paper: L_R = 200 mm"},
-    {"geometry.module_length_mm", &Robot::module_length_mm, 0, 10000, "paper: 150 mm (P 16)"},
-    {"geometry.free_radius_mm", &Robot::free_radius_mm, 0, 5000,
+    {"drive.input_rpm", &Robot::input_rpm, 0.1, 10000, "paper: omega_u = 120 rpm at the input U"},
+    {"drive.reduction_k", &Robot::reduction_k, 0.01, 1000, "paper: worm gear ratio 1/k = 1/20"},
+    {"drive.output_ratio_j", &Robot::output_ratio_j, 0.01, 1000, "paper: j = 2 (2:1)"},
+    {"drive.sprocket_diameter_mm", &Robot::sprocket_diameter_mm, 1, 1000, "paper: D_s = 80 mm"},
+    {"geometry.robot_length_mm", &Robot::robot_length_mm, 10, 10000, "paper: L_R = 200 mm"},
+    {"geometry.module_length_mm", &Robot::module_length_mm, 5, 10000, "paper: 150 mm (P 16)"},
+    {"geometry.free_radius_mm", &Robot::free_radius_mm, 5, 5000,
      "paper: contact radius 138.0 mm (Table I) + preload 1.25 mm"},
-    {"geometry.stroke_mm", &Robot::stroke_mm, 0, 1000, "paper: maximum compression 16 mm"},
-    {"geometry.tilt_limit_deg", &Robot::tilt_limit_deg, 0, 45, "paper: atan(12/150) = 4.574 deg (P 16)"},
-    {"geometry.chassis_circumradius_mm", &Robot::chassis_circumradius_mm, 0, 5000,
+    {"geometry.stroke_mm", &Robot::stroke_mm, 0.1, 1000, "paper: maximum compression 16 mm"},
+    {"geometry.tilt_limit_deg", &Robot::tilt_limit_deg, 0.01, 45, "paper: atan(12/150) = 4.574 deg (P 16)"},
+    {"geometry.chassis_circumradius_mm", &Robot::chassis_circumradius_mm, 1, 5000,
      "assumed: nonagon chassis inside the modules' fully compressed radius (123.25 mm) with room "
      "for the linkages"},
-    {"geometry.chassis_length_mm", &Robot::chassis_length_mm, 0, 10000,
+    {"geometry.chassis_length_mm", &Robot::chassis_length_mm, 1, 10000,
      "assumed: central chassis shorter than the 150 mm modules"},
-    {"mass_kg", &Robot::mass_kg, 0, 1000,
+    {"mass_kg", &Robot::mass_kg, 0.01, 1000,
      "assumed: motor, worm gear, nine differentials, three tracked modules (paper gives none)"},
-    {"suspension.spring_rate_n_per_mm", &Robot::spring_rate_n_per_mm, 0, 1e5,
+    {"suspension.spring_rate_n_per_mm", &Robot::spring_rate_n_per_mm, 0.01, 1e5,
      "assumed: stiff enough that the 1.25 mm preload holds the robot in a vertical climb "
      "(3 x 2 x 15 N/mm x 1.25 mm = 112.5 N normal force, 0.6 x 112.5 = 67.5 N > 1.5 x 29.4 N weight)"},
-    {"traction.friction_coefficient", &Robot::friction_coefficient, 0, 3,
+    {"traction.friction_coefficient", &Robot::friction_coefficient, 0.01, 3,
      "assumed: rubber track on steel pipe, 0.6"},
-    {"traction.creep_speed_mm_s", &Robot::creep_speed_mm_s, 0, 1000,
+    {"traction.creep_speed_mm_s", &Robot::creep_speed_mm_s, 0.01, 1000,
      "assumed: 2 mm/s (4 % of the track speed) for the regularised Coulomb law"},
     {"traction.rolling_resistance_coefficient", &Robot::rolling_resistance_coefficient, 0, 1,
-     "assumed: 0.02 of the normal force, a rubber track", true},
-    {"inertia.output_inertia_kg_m2", &Robot::output_inertia_kg_m2, 0, 10,
+     "assumed: 0.02 of the normal force, a rubber track"},
+    {"inertia.output_inertia_kg_m2", &Robot::output_inertia_kg_m2, 1e-9, 10,
      "assumed: output shaft, bevel gears, sprocket and track of one module, 2e-5 kg m^2"},
-    {"motor.stall_torque_nm", &Robot::motor_stall_torque_nm, 0, 1000,
+    {"motor.stall_torque_nm", &Robot::motor_stall_torque_nm, 0.0001, 1000,
      "assumed: a geared DC motor with 1.5 N m stall torque at U (about 12x the 0.13 N m the paper "
      "robot needs to climb)"},
-    {"motor.no_load_rpm", &Robot::motor_no_load_rpm, 0, 100000,
+    {"motor.no_load_rpm", &Robot::motor_no_load_rpm, 1, 100000,
      "assumed: 130 rpm no-load, so the motor runs near the paper's 120 rpm in a climb"},
-    {"motor.inertia_kg_m2", &Robot::motor_inertia_kg_m2, 0, 10,
+    {"motor.inertia_kg_m2", &Robot::motor_inertia_kg_m2, 1e-9, 10,
      "assumed: rotor, worm and ring gears at the input, 1e-5 kg m^2"},
     {"checks.clearance_margin_mm", &Robot::clearance_margin_mm, 0, 1000,
-     "assumed: 5 mm between chassis and wall", true},
-    {"checks.traction_safety_factor", &Robot::traction_safety_factor, 0, 100,
+     "assumed: 5 mm between chassis and wall"},
+    {"checks.traction_safety_factor", &Robot::traction_safety_factor, 0.1, 100,
      "assumed: traction must exceed 1.5 x the weight component along the pipe"},
 };
 
@@ -156,9 +158,8 @@ Robot ReadRobot(const network::JsonDoc& doc) {
     if (!rd.Has(obj, name)) continue;
     std::string ptr = obj + "/" + name;
     double v = rd.Number(ptr);
-    const bool low_ok = f.zero_ok ? v >= f.lo : v > f.lo;
-    if (!low_ok || v > f.hi)
-      rd.Fail(ptr, reader_detail::Fmt(v) + " is outside the allowed range " + (f.zero_ok ? "[" : "(") +
+    if (!(v >= f.lo) || v > f.hi)
+      rd.Fail(ptr, reader_detail::Fmt(v) + " is outside the allowed range [" +
                        reader_detail::Fmt(f.lo) + ", " + reader_detail::Fmt(f.hi) + "]");
     r.*f.member = v;
     r.sources[f.key] = from;
@@ -185,7 +186,7 @@ Robot ReadRobot(const network::JsonDoc& doc) {
   if (rd.Has("/geometry", "chassis_sides")) {
     double n = rd.Number("/geometry/chassis_sides");
     if (n != std::floor(n) || n < 3 || n > 64)
-      rd.Fail("/geometry/chassis_sides", reader_detail::Fmt(n) + " is not a whole number from 3 to 64");
+      rd.Fail("/geometry/chassis_sides", reader_detail::Fmt(n) + " is not allowed (allowed: a whole number from 3 to 64)");
     r.chassis_sides = static_cast<int>(n);
     r.sources["geometry.chassis_sides"] = from;
   }
@@ -227,7 +228,9 @@ Robot ReadRobot(const network::JsonDoc& doc) {
   return r;
 }
 
-Robot LoadRobot(const std::string& path) { return ReadRobot(network::JsonDoc::Load(path)); }
+Robot LoadRobot(const std::string& path) {
+  return ReadRobot(network::JsonDoc::Load(path, "robot file", limits::kMaxRobotBytes));
+}
 
 nlohmann::json RobotToJson(const Robot& r) {
   nlohmann::json j;

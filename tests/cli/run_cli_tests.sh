@@ -9,83 +9,9 @@
 # with SOURCE_DIR as its working directory, so network paths in messages are "tests/bad/X.json".
 # Temporary files live only under a mktemp -d directory that is removed on exit.
 set -u
-
-if [ $# -ne 2 ]; then
-  echo "usage: $0 BINARY SOURCE_DIR" >&2
-  exit 2
-fi
-
-abspath() { (cd "$(dirname -- "$1")" && printf '%s/%s\n' "$(pwd -P)" "$(basename -- "$1")"); }
-
-BIN=$(abspath "$1") || { echo "cannot resolve binary $1" >&2; exit 2; }
-SRC=$(cd -- "$2" && pwd -P) || { echo "cannot enter source dir $2" >&2; exit 2; }
-[ -x "$BIN" ] || { echo "not an executable: $BIN" >&2; exit 2; }
+source "$(dirname -- "${BASH_SOURCE[0]}")/lib.sh" "$@"
 MANIFEST="$SRC/tests/bad/expected.tsv"
 [ -f "$MANIFEST" ] || { echo "missing manifest $MANIFEST" >&2; exit 2; }
-
-TMP=$(mktemp -d "${TMPDIR:-/tmp}/pipeclimb-cli-tests.XXXXXX") || exit 2
-trap 'rm -rf -- "$TMP"' EXIT
-trap 'exit 130' INT TERM
-
-PASS=0
-FAIL=0
-ok() { PASS=$((PASS + 1)); printf 'ok %s\n' "$1"; }
-fail() { FAIL=$((FAIL + 1)); printf 'FAIL %s: %s\n' "$1" "$2"; }
-
-# Per-invocation time limit, so a hang is reported as a failure instead of stalling ctest.
-LIMIT=${PIPECLIMB_TEST_TIMEOUT:-120}
-if command -v timeout >/dev/null 2>&1; then HAVE_TIMEOUT=1; else HAVE_TIMEOUT=0; fi
-
-OUT="$TMP/stdout"
-ERR="$TMP/stderr"
-RC=0
-LAST_LIMIT=$LIMIT
-# run [-t SECONDS] ARGS...: runs the binary in SRC; sets RC, leaves stdout/stderr in $OUT/$ERR.
-run() {
-  local limit=$LIMIT
-  if [ "$1" = "-t" ]; then limit=$2; shift 2; fi
-  LAST_LIMIT=$limit
-  if [ "$HAVE_TIMEOUT" = 1 ]; then
-    (cd "$SRC" && exec timeout -k 5 "$limit" "$BIN" "$@") >"$OUT" 2>"$ERR" </dev/null
-  else
-    (cd "$SRC" && exec "$BIN" "$@") >"$OUT" 2>"$ERR" </dev/null
-  fi
-  RC=$?
-}
-
-# Describes an unexpected exit status (crash, time-out, or plain wrong code).
-rc_why() { # expected
-  if [ "$HAVE_TIMEOUT" = 1 ] && { [ "$RC" -eq 124 ] || [ "$RC" -eq 137 ]; }; then
-    printf 'timed out (exit %s, limit %ss), expected exit %s' "$RC" "$LAST_LIMIT" "$1"
-  elif [ "$RC" -gt 128 ]; then
-    printf 'crashed with signal %s (exit %s), expected exit %s' "$((RC - 128))" "$RC" "$1"
-  else
-    printf 'exit %s, expected %s' "$RC" "$1"
-  fi
-}
-
-stderr_flat() { tr '\n' ' ' <"$ERR" | sed 's/ *$//'; }
-stderr_matches() { tr '\n' ' ' <"$ERR" | grep -Eq -- "$1"; }
-short() { printf '%s' "$1" | cut -c1-400; }
-
-# expect_err NAME EXIT REGEX [STDOUT_EMPTY(1|0)]: checks the last run.
-expect_err() {
-  local name=$1 code=$2 re=$3 empty=${4:-1}
-  if [ "$RC" -ne "$code" ]; then
-    fail "$name" "$(rc_why "$code"); stderr: $(short "$(stderr_flat)")"
-  elif ! stderr_matches "$re"; then
-    fail "$name" "stderr does not match /$re/; stderr: $(short "$(stderr_flat)")"
-  elif [ "$empty" = 1 ] && [ -s "$OUT" ]; then
-    fail "$name" "exit $code but stdout is not empty: $(short "$(head -c 400 "$OUT" | tr '\n' ' ')")"
-  else
-    ok "$name"
-  fi
-}
-
-# A fresh empty directory under $TMP.
-fresh_dir() { local d="$TMP/$1"; rm -rf -- "$d"; mkdir -p -- "$d"; printf '%s' "$d"; }
-# "" if DIR is empty, else a list of what is in it.
-dir_junk() { (cd "$1" && ls -A | tr '\n' ' ' | sed 's/ *$//'); }
 
 # Snapshot of the working directory the binary runs in, to catch stray (temporary) files there.
 snapshot() { (cd "$SRC" && ls -A . tests/bad 2>/dev/null); }
@@ -250,7 +176,7 @@ else ok export_paper_ply_csv; fi
 # 4b. paths and robot files (issue 3).
 # ---------------------------------------------------------------------------------------------
 run paths "$NET" --robot tests/robots/bad/negative_mass.json
-expect_err robot_negative_mass 2 'tests/robots/bad/negative_mass\.json:4:14: mass_kg: -3 .*\(0, 1000\]'
+expect_err robot_negative_mass 2 'tests/robots/bad/negative_mass\.json:4:14: mass_kg: -3 .*\[0\.01, 1000\]'
 run paths "$NET" --robot tests/robots/bad/unknown_drive_field.json
 expect_err robot_unknown_field 2 'unknown_drive_field\.json:3:39: drive\.rpm: unknown field.*input_rpm'
 run paths "$NET" --robot tests/robots/bad/roller_outside_module.json
@@ -426,7 +352,7 @@ expect_err import_branch_entry_port 2 '--branch: 25:end1: the route enters the T
 run import "$PCF" --schedule 41
 expect_err import_bad_schedule 2 '--schedule: "41" is not an ASME B36.10M/B36.19M schedule'
 run import "$PCF" --tolerance-mm 0
-expect_err import_bad_tolerance 2 '--tolerance-mm: 0\.0000 is outside the allowed range'
+expect_err import_bad_tolerance 2 '--tolerance-mm: 0 is outside the allowed range \[0\.001, 100\] mm'
 run import tests/bad/pcf_truncated.pcf -o "$TMP/never.json"
 if [ "$RC" -eq 2 ] && [ ! -e "$TMP/never.json" ]; then ok import_bad_writes_nothing
 else fail import_bad_writes_nothing "$(rc_why 2); file written: $([ -e "$TMP/never.json" ] && echo yes || echo no)"; fi
@@ -489,7 +415,10 @@ ln -s "$d/victim.txt" "$d/centre.csv"
 run export "$NET" --centerline "$d/centre.csv"
 if [ "$RC" -eq 0 ] && [ "$(cat "$d/victim.txt")" = precious ] && [ ! -L "$d/centre.csv" ]; then ok export_output_symlink_replaced
 else fail export_output_symlink_replaced "exit $RC; victim: $(head -c 40 "$d/victim.txt")"; fi
-mkdir -p "$d/render"
+# A folder pipeclimb wrote, with a symlink planted in place of one of its files: the next run
+# replaces the folder whole and never writes through the link.
+run render "$NET" --out "$d/render" --what overview
+rm -f "$d/render/overview.png"
 ln -s "$d/victim.txt" "$d/render/overview.png"
 run render "$NET" --out "$d/render" --what overview
 if [ "$RC" -eq 0 ] && [ "$(cat "$d/victim.txt")" = precious ] && [ -f "$d/render/overview.png" ] && [ ! -L "$d/render/overview.png" ] && \

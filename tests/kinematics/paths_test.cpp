@@ -141,5 +141,5 @@ TEST_CASE("Two bends in perpendicular planes: inner and outer tracks by hand geo
 
 TEST_CASE("A route shorter than the robot has no timeline", "[kinematics]") {
   Route route = BuildRoute(NetworkJson(R"([{"type": "pipe", "length_mm": 150}])"));
-  CHECK_THROWS_AS(MakeTimeline(route, robot::DefaultRobot()), std::invalid_argument);
+  CHECK_THROWS_WITH(MakeTimeline(route, robot::DefaultRobot()), Catch::Contains("test.json: route: the route (150 mm of centreline) is too short for the robot"));
 }

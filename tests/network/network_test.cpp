@@ -64,7 +64,7 @@ TEST_CASE("Validation errors name the field, the value and what is allowed", "[n
 
   e = ErrorOf(NetworkJson(R"([{"type": "pipe", "length_mm": -5}])"));
   CHECK(e.field() == "route[0].length_mm");
-  CHECK_THAT(e.message(), Catch::Contains("-5") && Catch::Contains("(0, 1000000]"));
+  CHECK_THAT(e.message(), Catch::Contains("-5") && Catch::Contains("[0.01, 1000000]"));
 
   e = ErrorOf(NetworkJson(R"([{"type": "pipe", "length_mm": "100"}])"));
   CHECK_THAT(e.message(), Catch::Contains("expected a number"));

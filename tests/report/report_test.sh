@@ -77,14 +77,17 @@ if [ -z "$why" ]; then ok report_deterministic; else fail report_deterministic "
 
 # Names from input files never make paths outside --out: a file called "..json" whose network is
 # named "../../../escaped", beside a symlink planted in the old report.
-mkdir -p "$TMP/safe/in" "$TMP/safe/out/report"
+mkdir -p "$TMP/safe/in" "$TMP/safe/out"
 python3 - "$SRC/networks/mpc3-paper.json" "$TMP/safe/in/..json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 d["name"] = "../../../escaped"
 json.dump(d, open(sys.argv[2], "w"))
 PY
+"$BIN" report "$TMP/safe/in/..json" --out "$TMP/safe/out/report" --frames 2 >/dev/null 2>&1
+sleep 1
 printf 'precious\n' >"$TMP/safe/victim.txt"
+rm -f "$TMP/safe/out/report/index.html"
 ln -s "$TMP/safe/victim.txt" "$TMP/safe/out/report/index.html"
 "$BIN" report "$TMP/safe/in/..json" --out "$TMP/safe/out/report" --frames 2 >/dev/null 2>&1
 stray=$(cd "$TMP/safe" && find . -newer victim.txt -not -path './out/report*' -not -path './out' -not -path . -not -path ./in | head -3)

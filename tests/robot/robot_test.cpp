@@ -55,7 +55,14 @@ TEST_CASE("Bad robot files name the field and the value", "[robot]") {
     "mass_kg": -3})");
   CHECK(e.field() == "mass_kg");
   CHECK(e.loc().line == 2);
-  CHECK_THAT(e.message(), Catch::Contains("-3") && Catch::Contains("(0, 1000]"));
+  CHECK_THAT(e.message(), Catch::Contains("-3") && Catch::Contains("[0.01, 1000]"));
+  // Physically meaningful lower bounds: 1e-300 passes "> 0" but not these.
+  for (const char* field : {R"("mass_kg": 1e-300)", R"("suspension": {"spring_rate_n_per_mm": 1e-300})",
+                            R"("traction": {"creep_speed_mm_s": 1e-300})",
+                            R"("inertia": {"output_inertia_kg_m2": 1e-300})"}) {
+    e = ErrorOf(std::string(R"({"format": "pipeclimb-robot/1", )") + field + "}");
+    CHECK_THAT(e.message(), Catch::Contains("1e-300 is outside the allowed range ["));
+  }
   e = ErrorOf(R"({"format": "pipeclimb-robot/1", "drive": {"input_rpm": "fast"}})");
   CHECK(e.field() == "drive.input_rpm");
   e = ErrorOf(R"({"format": "pipeclimb-robot/1", "drive": {"rpm": 100}})");

@@ -1,4 +1,4 @@
-#include "network/errors.h"
+#include "core/errors.h"
 
 namespace pipeclimb {
 namespace {

@@ -1,4 +1,5 @@
-// Typed errors for caller input. Library layers throw these; src/cli prints them and exits 2.
+// Typed errors for caller input and for outputs, shared by every layer. Library layers throw these;
+// src/cli prints them and maps them to exit codes (2 for InputError, 3 for OutputError).
 #pragma once
 
 #include <stdexcept>
@@ -28,6 +29,12 @@ class InputError : public std::runtime_error {
   SourceLoc loc_;
   std::string field_;
   std::string message_;
+};
+
+/// An output that could not be written (a full disk, a missing folder): exit 3.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 /// A warning about the input that does not stop the run (same location fields as InputError).
