@@ -3,7 +3,8 @@
 // fitting, as `--wall mesh` uses them, and one over the whole route) and Intel Embree 3 on the
 // same mesh. Rays: from near the axis at stations every 7 mm along the route, 12 directions across
 // the pipe, tilted ±0.2 along it; items/s is rays per second.
-// Run: build/bench/pipeclimb_bench_rays --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Run: build/bench/pipeclimb_bench_rays --benchmark_repetitions=3
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
 
@@ -11,9 +12,10 @@
 #include <limits>
 #include <memory>
 
-#include "analysis/wall.h"
 #include "geometry/bore.h"
+#include "mechanics/wall.h"
 #include "network/route.h"
+#include "pcf/pcf.h"
 
 namespace {
 
@@ -27,7 +29,7 @@ struct Ray {
 struct Scene {
   std::unique_ptr<pipeclimb::network::Route> route;
   std::unique_ptr<pipeclimb::geometry::Bore> bore;
-  std::unique_ptr<pipeclimb::analysis::WallModel> analytic, mesh;
+  std::unique_ptr<pipeclimb::mechanics::WallModel> analytic, mesh;
   std::vector<Ray> rays;
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
@@ -38,19 +40,21 @@ Scene& Paper() {
   static Scene* sc = [] {
     auto* s = new Scene;
     s->route = std::make_unique<pipeclimb::network::Route>(
-        pipeclimb::network::LoadNetwork(PIPECLIMB_SOURCE_DIR "/networks/plant-riser-nps10.json"));
-    s->bore = std::make_unique<pipeclimb::geometry::Bore>(*s->route, pipeclimb::geometry::MeshOptions{0.2});
-    s->analytic = std::make_unique<pipeclimb::analysis::WallModel>(*s->route, nullptr,
-                                                                   pipeclimb::analysis::WallMode::kAuto);
-    s->mesh = std::make_unique<pipeclimb::analysis::WallModel>(*s->route, s->bore.get(),
-                                                               pipeclimb::analysis::WallMode::kMesh);
+        pipeclimb::pcf::LoadNetworkFile(PIPECLIMB_SOURCE_DIR "/networks/plant-riser-nps10.json"));
+    s->bore = std::make_unique<pipeclimb::geometry::Bore>(*s->route,
+                                                          pipeclimb::geometry::MeshOptions{0.2});
+    s->analytic = std::make_unique<pipeclimb::mechanics::WallModel>(
+        *s->route, nullptr, pipeclimb::mechanics::WallMode::kAuto);
+    s->mesh = std::make_unique<pipeclimb::mechanics::WallModel>(
+        *s->route, s->bore.get(), pipeclimb::mechanics::WallMode::kMesh);
     s->bore->BuildTree();
     for (double st = 100; st < s->route->length() - 100; st += 7) {
       auto pose = s->route->At(st);
       for (int k = 0; k < 12; ++k) {
         double a = 2 * M_PI * k / 12 + 0.05;
         for (double tilt : {-0.2, 0.2}) {
-          Vec3 d = (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2 + tilt * pose.f.t).normalized();
+          Vec3 d =
+              (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2 + tilt * pose.f.t).normalized();
           s->rays.push_back({pose.p + 1.5 * pose.f.e2, d, st});
         }
       }
@@ -61,14 +65,15 @@ Scene& Paper() {
     s->device = rtcNewDevice("threads=1");
     s->scene = rtcNewScene(s->device);
     RTCGeometry g = rtcNewGeometry(s->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                           3 * sizeof(float), m.vertices.size()));
+    auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertices.size()));
     for (size_t i = 0; i < m.vertices.size(); ++i)
-      for (int k = 0; k < 3; ++k) vb[3 * i + k] = static_cast<float>(m.vertices[i][k] - s->origin[k]);
+      for (int k = 0; k < 3; ++k)
+        vb[3 * i + k] = static_cast<float>(m.vertices[i][k] - s->origin[k]);
     size_t walls = 0;
     for (size_t f = 0; f < m.faces.size(); ++f) walls += !m.face_port[f];
-    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(unsigned), walls));
+    auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), walls));
     size_t j = 0;
     for (size_t f = 0; f < m.faces.size(); ++f) {
       if (m.face_port[f]) continue;
@@ -100,7 +105,8 @@ double EmbreeRay(const Scene& s, const Ray& r) {
   rh.ray.mask = 0xFFFFFFFF;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(s.scene, &ctx, &rh);
-  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<double>::infinity() : rh.ray.tfar;
+  return rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? std::numeric_limits<double>::infinity()
+                                                  : rh.ray.tfar;
 }
 
 template <typename F>
@@ -148,10 +154,12 @@ void BM_RaysAgreement(benchmark::State& state) {
   double cgal = 0, embree = 0, cgal_embree = 0;
   for (auto _ : state) {
     for (const Ray& r : s.rays) {
-      double a = s.analytic->Ray(r.o, r.d, r.s), c = s.mesh->Ray(r.o, r.d, r.s), e = EmbreeRay(s, r);
+      double a = s.analytic->Ray(r.o, r.d, r.s), c = s.mesh->Ray(r.o, r.d, r.s),
+             e = EmbreeRay(s, r);
       if (std::isfinite(a) && std::isfinite(c)) cgal = std::max(cgal, std::abs(a - c));
       if (std::isfinite(a) && std::isfinite(e)) embree = std::max(embree, std::abs(a - e));
-      if (std::isfinite(c) && std::isfinite(e)) cgal_embree = std::max(cgal_embree, std::abs(c - e));
+      if (std::isfinite(c) && std::isfinite(e))
+        cgal_embree = std::max(cgal_embree, std::abs(c - e));
     }
   }
   state.counters["rays"] = static_cast<double>(s.rays.size());

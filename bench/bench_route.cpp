@@ -2,16 +2,19 @@
 // Run: build/bench/pipeclimb_bench --benchmark_filter=Route
 #include <benchmark/benchmark.h>
 
-#include "geometry/bore.h"
+#include <nlohmann/json.hpp>
+
+#include "core/files.h"
+#include "core/limits.h"
 #include "dynamics/simulate.h"
+#include "geometry/bore.h"
 #include "kinematics/paths.h"
 #include "network/route.h"
-#include "network/pcf.h"
-#include "analysis/envelope.h"
+#include "network/spec.h"
+#include "pcf/pcf.h"
+#include "verdicts/verdicts.h"
 
 namespace {
-
-using pipeclimb::network::JsonDoc;
 
 // A meander in the horizontal plane with NPS 10 Sch 40 LR elbows, 3D bends and a tee every
 // 50 fittings: `n` fittings in all.
@@ -29,7 +32,8 @@ std::string MeanderJson(int n) {
     if (i % 2 == 0)
       route.push_back({{"type", "elbow"}, {"angle_deg", 90}, {"toward", turns[k++ % 4]}});
     else
-      route.push_back({{"type", "bend"}, {"angle_deg", 90}, {"radius_d", 3}, {"toward", turns[k++ % 4]}});
+      route.push_back(
+          {{"type", "bend"}, {"angle_deg", 90}, {"radius_d", 3}, {"toward", turns[k++ % 4]}});
   }
   nlohmann::json net = {{"format", "pipeclimb-network/1"},
                         {"name", "meander"},
@@ -42,7 +46,7 @@ std::string MeanderJson(int n) {
 void BM_Route1000(benchmark::State& state) {
   const std::string text = MeanderJson(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(text, "meander"));
     benchmark::DoNotOptimize(route.length());
   }
 }
@@ -52,7 +56,7 @@ void BM_RouteAndBoreMesh1000(benchmark::State& state) {
   const std::string text = MeanderJson(static_cast<int>(state.range(0)));
   size_t faces = 0;
   for (auto _ : state) {
-    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+    pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(text, "meander"));
     pipeclimb::geometry::Bore bore(route);
     faces = bore.face_count();
     benchmark::DoNotOptimize(faces);
@@ -63,7 +67,7 @@ BENCHMARK(BM_RouteAndBoreMesh1000)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_AabbTreeBuild1000(benchmark::State& state) {
   const std::string text = MeanderJson(1000);
-  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(text, "meander"));
   for (auto _ : state) {
     pipeclimb::geometry::Bore bore(route);
     bore.BuildTree();
@@ -71,16 +75,18 @@ void BM_AabbTreeBuild1000(benchmark::State& state) {
 }
 BENCHMARK(BM_AabbTreeBuild1000)->Unit(benchmark::kMillisecond);
 
-// `paths --mu all` (120 orientations) on a 1,000-fitting route: the computation (issue 3: < 100 ms).
+// `paths --mu all` (120 orientations) on a 1,000-fitting route: the computation (issue 3: < 100
+// ms).
 void BM_PathsMuAll1000(benchmark::State& state) {
   const std::string text = MeanderJson(1000);
-  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(JsonDoc::Parse(text, "meander")));
+  pipeclimb::network::Route route(pipeclimb::network::ReadNetwork(text, "meander"));
   const auto& robot = pipeclimb::robot::DefaultRobot();
   auto tl = pipeclimb::kinematics::MakeTimeline(route, robot);
   for (auto _ : state) {
     double worst = 0;
     for (int mu = 0; mu < 120; ++mu)
-      worst = std::max(worst, pipeclimb::kinematics::ComputePaths(route, robot, tl, mu).widest_spread);
+      worst =
+          std::max(worst, pipeclimb::kinematics::ComputePaths(route, robot, tl, mu).widest_spread);
     benchmark::DoNotOptimize(worst);
   }
 }
@@ -89,8 +95,9 @@ BENCHMARK(BM_PathsMuAll1000)->Unit(benchmark::kMillisecond);
 // The paper network, 56 s of robot time, 3-OOD at mu 30 (issue 5: under 100 ms), including the
 // suspension poses the normal forces come from.
 void BM_SimulatePaper(benchmark::State& state) {
-  pipeclimb::network::Route route(pipeclimb::network::LoadNetwork(PIPECLIMB_SOURCE_DIR "/networks/mpc3-paper.json"));
-  pipeclimb::analysis::WallModel wall(route, nullptr, pipeclimb::analysis::WallMode::kAuto);
+  pipeclimb::network::Route route(
+      pipeclimb::pcf::LoadNetworkFile(PIPECLIMB_SOURCE_DIR "/networks/mpc3-paper.json"));
+  pipeclimb::mechanics::WallModel wall(route, nullptr, pipeclimb::mechanics::WallMode::kAuto);
   pipeclimb::dynamics::SimOptions o;
   o.layout = static_cast<pipeclimb::dynamics::Layout>(state.range(0));
   for (auto _ : state) {
@@ -107,13 +114,14 @@ const char* kLargestPcf = PIPECLIMB_SOURCE_DIR "/../shared/data/pcf/stress-expor
 void BM_PcfImportLargest(benchmark::State& state) {
   std::string text;
   try {
-    text = pipeclimb::network::ReadTextFile(kLargestPcf);
+    text = pipeclimb::files::ReadInputFile(kLargestPcf, "PCF file",
+                                           pipeclimb::limits::kMaxNetworkBytes);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
   }
   for (auto _ : state) {
-    auto imp = pipeclimb::network::ImportPcf(text, kLargestPcf, {});
+    auto imp = pipeclimb::pcf::ImportPcf(text, kLargestPcf, {});
     benchmark::DoNotOptimize(imp.network.fittings.size());
   }
 }
@@ -122,16 +130,18 @@ BENCHMARK(BM_PcfImportLargest)->Unit(benchmark::kMillisecond);
 void BM_PcfImportAndCheckLargest(benchmark::State& state) {
   std::string text;
   try {
-    text = pipeclimb::network::ReadTextFile(kLargestPcf);
+    text = pipeclimb::files::ReadInputFile(kLargestPcf, "PCF file",
+                                           pipeclimb::limits::kMaxNetworkBytes);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
   }
   const auto& robot = pipeclimb::robot::DefaultRobot();
   for (auto _ : state) {
-    pipeclimb::network::Route route(pipeclimb::network::ImportPcf(text, kLargestPcf, {}).network);
-    pipeclimb::analysis::WallModel wall(route, nullptr, pipeclimb::analysis::WallMode::kAuto);
-    auto r = pipeclimb::analysis::Check(route, robot, wall, pipeclimb::kinematics::SweepAngles(1.0), 5.0);
+    pipeclimb::network::Route route(pipeclimb::pcf::ImportPcf(text, kLargestPcf, {}).network);
+    pipeclimb::mechanics::WallModel wall(route, nullptr, pipeclimb::mechanics::WallMode::kAuto);
+    auto r = pipeclimb::verdicts::Check(route, robot, wall, pipeclimb::kinematics::SweepAngles(1.0),
+                                        5.0);
     benchmark::DoNotOptimize(r.worst.size());
   }
 }

@@ -3,21 +3,21 @@
 #include <cstdint>
 #include <string>
 
-#include "network/pcf.h"
 #include "network/route.h"
+#include "pcf/pcf.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  pipeclimb::network::PcfOptions opt;
+  pipeclimb::pcf::Options opt;
   if (size > 0 && data[0] == '\x01') {  // an option byte in front (seeds start with text)
     opt.pipeline = "all";
     opt.tolerance_mm = 0.01;
-    opt.branch = {"30", "40:end2"};
+    opt.branches = {{30, ""}, {40, "end2"}};
     ++data;
     --size;
   }
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    pipeclimb::network::PcfImport imp = pipeclimb::network::ImportPcf(text, "fuzz.pcf", opt);
+    pipeclimb::pcf::Import imp = pipeclimb::pcf::ImportPcf(text, "fuzz.pcf", opt);
     pipeclimb::network::Route route(imp.network);
     (void)route.length();
   } catch (const pipeclimb::InputError&) {

@@ -2,14 +2,12 @@
 #include <cstdint>
 #include <string>
 
-#include "network/json_doc.h"
 #include "robot/robot.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    pipeclimb::robot::Robot r =
-        pipeclimb::robot::ReadRobot(pipeclimb::network::JsonDoc::Parse(text, "fuzz.json"));
+    pipeclimb::robot::Robot r = pipeclimb::robot::ReadRobot(text, "fuzz.json");
     (void)r.BodySpeedMmS();
   } catch (const pipeclimb::InputError&) {
   }

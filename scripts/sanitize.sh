@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds pipeclimb with AddressSanitizer and UndefinedBehaviorSanitizer in build-asan/ and runs the
-# whole test suite there. Leak reports from the system's OpenGL/LLVM/fontconfig libraries are
-# suppressed (tests/sanitizer/lsan.supp); our own code's are not.
+# test suite there (all but the tests labelled heavy). Leak reports from the system's
+# OpenGL/LLVM/fontconfig libraries are suppressed (tests/sanitizer/lsan.supp); our own code's are
+# not.
 # Usage: scripts/sanitize.sh [BUILD_DIR]   (after scripts/setup.sh has installed the packages)
 set -euo pipefail
 here=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")/.." && pwd)
@@ -12,4 +13,6 @@ cmake --build "$build" -j2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export LSAN_OPTIONS=suppressions=$here/tests/sanitizer/lsan.supp:print_suppressions=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" --output-on-failure -j2
+# The two report tests (label "heavy") run a dozen full reports each: under ASan that is ten
+# minutes of rendering the unit and hardening tests already cover; the plain build runs them.
+ctest --test-dir "$build" --output-on-failure -j2 -LE heavy

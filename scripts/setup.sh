@@ -10,7 +10,7 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
   libopencv-dev libosmesa6-dev
   libcli11-dev catch2 nlohmann-json3-dev libkainjow-mustache-dev fonts-dejavu-core
-  libbenchmark-dev libembree-dev chromium
+  libbenchmark-dev libembree-dev chromium clang-format
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,8 @@
-add_library(pc_cli STATIC common.cpp options.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp analysis_common.cpp simulate.cpp render_cmd.cpp report_cmd.cpp import_cmd.cpp)
-target_include_directories(pc_cli PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pc_cli PUBLIC pc_report pc_render pc_dynamics pc_analysis pc_kinematics pc_robot pc_geometry pc_network CLI11::CLI11)
+pipeclimb_library(cli
+  SOURCES common.cpp options.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp
+          simulate.cpp render_cmd.cpp report_cmd.cpp import_cmd.cpp
+  DEPS core network pcf geometry robot kinematics mechanics dynamics verdicts records study render report
+  PUBLIC_LIBS CLI11::CLI11)
 add_executable(pipeclimb main.cpp)
 target_compile_definitions(pipeclimb PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")
 target_compile_definitions(pc_cli PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")

@@ -1,30 +1,30 @@
 #include "cli/common.h"
 
-#include "core/json_dump.h"
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+
+#include "cli/options.h"
 #include "core/limits.h"
 #include "core/text.h"
 #include "kinematics/paths.h"
-
-#include <cerrno>
-#include <charconv>
-#include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
-#include <iostream>
-#include <sstream>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cstdlib>
+#include "pcf/pcf.h"
 
 namespace pipeclimb::cli {
+
+std::string PcfFlag(const std::string& option) {
+  return option == "tolerance_mm" ? "--tolerance-mm" : "--" + option;
+}
 
 int Guarded(const std::function<int()>& body) {
   int rc = kInternal;
   try {
     rc = body();
+  } catch (const pcf::OptionError& e) {
+    std::cerr << "pipeclimb: error: command line: " << PcfFlag(e.option()) << ": " << e.message()
+              << "\n";
+    rc = kInvalidInput;
   } catch (const InputError& e) {
     std::cerr << "pipeclimb: error: " << e.what() << "\n";
     rc = kInvalidInput;
@@ -48,16 +48,32 @@ int Guarded(const std::function<int()>& body) {
   return rc;
 }
 
-network::Route LoadRoute(const std::string& path) {
-  return network::Route(network::LoadNetwork(path));
-}
-
 robot::Robot LoadRobotOption(const std::string& path) {
   return path.empty() ? robot::DefaultRobot() : robot::LoadRobot(path);
 }
 
-void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot) {
-  kinematics::MakeTimeline(route, robot);  // throws InputError naming the network file
+study::Options WallOptions::ToStudy() const {
+  study::Options o;
+  o.wall = wall == "mesh" ? mechanics::WallMode::kMesh : mechanics::WallMode::kAuto;
+  o.tolerance_mm = tolerance_mm;
+  return o;
+}
+
+void AddWallOptions(CLI::App* sub, WallOptions* opt) {
+  sub->add_option("--wall", opt->wall,
+                  "Wall distances: auto (analytic for every fitting with a closed form; the bore "
+                  "mesh for the rest) or mesh (the bore mesh everywhere)")
+      ->check(CLI::IsMember({"auto", "mesh"}));
+  sub->add_option("--tolerance-mm", opt->tolerance_mm, "Bore mesh tessellation tolerance, mm")
+      ->check(Decimal(0.001, 50, End::kClosed, End::kClosed, "mm"));
+}
+
+std::vector<std::unique_ptr<study::Study>> LoadStudies(const std::vector<std::string>& paths,
+                                                       const robot::Robot& robot,
+                                                       const study::Options& options) {
+  std::vector<std::unique_ptr<study::Study>> out;
+  for (const auto& p : paths) out.push_back(std::make_unique<study::Study>(p, robot, options));
+  return out;
 }
 
 void CheckLimit(double count, double limit, const std::string& option, const std::string& what,
@@ -68,17 +84,39 @@ void CheckLimit(double count, double limit, const std::string& option, const std
                        text::ShownNumber(limit) + "; " + fix + ")");
 }
 
+void CheckPoseWork(study::Study& study, size_t orientations, double step_mm) {
+  const kinematics::Timeline& tl = study.timeline();
+  const double stations =
+      (tl.end_s_mm - tl.start_s_mm) / step_mm + 2.0 * study.route().fittings().size() + 1;
+  CheckLimit(static_cast<double>(orientations) * stations, limits::kMaxPoseSolves, "--step-mm",
+             "poses to solve in " + study.network().file + " (orientations x body-centre stations)",
+             "use a larger --step-mm or fewer orientations");
+}
+
 void CheckStdout() {
   if (std::cout) return;
   const int err = errno ? errno : EIO;
   throw OutputError(std::string("cannot write to standard output (") + std::strerror(err) + ")");
 }
 
-void PrintJson(const nlohmann::json& j) { std::cout << DumpJson(j, 2) << "\n"; }
+void PrintJsonDocs(size_t count, const std::function<void(JsonWriter&, size_t)>& write) {
+  {
+    JsonWriter w(std::cout);
+    if (count != 1) w.BeginArray();
+    for (size_t i = 0; i < count; ++i) {
+      write(w, i);
+      w.Flush();
+      CheckStdout();
+    }
+    if (count != 1) w.EndArray();
+  }
+  std::cout << "\n";
+}
 
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
   if (sweep_deg > 0) {
-    if (!mu.empty()) throw InputError("command line", {}, "--sweep", "give --mu or --sweep, not both");
+    if (!mu.empty())
+      throw InputError("command line", {}, "--sweep", "give --mu or --sweep, not both");
     return kinematics::SweepAngles(sweep_deg);
   }
   if (mu.empty()) return {0, 30, 60};
@@ -86,80 +124,26 @@ std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
   std::vector<double> out;
   size_t start = 0;
   while (start <= mu.size()) {
-    size_t comma = mu.find(',', start);
-    std::string tok = mu.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const size_t comma = mu.find(',', start);
+    const std::string tok =
+        mu.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto v = text::ParseDecimal(tok);
     if (!v || std::abs(*v) > 360)
-      throw InputError("command line", {}, "--mu",
-                       "\"" + text::Shown(tok) + "\" is not an angle (allowed: \"all\" or decimal degrees in [-360, 360], comma-separated, e.g. 0,30,60)");
+      throw InputError(
+          "command line", {}, "--mu",
+          "\"" + text::Shown(tok) +
+              "\" is not an angle (allowed: \"all\" or decimal degrees in [-360, 360], "
+              "comma-separated, e.g. 0,30,60)");
     out.push_back(*v);
     if (out.size() > static_cast<size_t>(limits::kMaxOrientations))
-      throw InputError("command line", {}, "--mu", "more than " + std::to_string(limits::kMaxOrientations) + " orientations (allowed: at most " + std::to_string(limits::kMaxOrientations) + ")");
+      throw InputError("command line", {}, "--mu",
+                       "more than " + std::to_string(limits::kMaxOrientations) +
+                           " orientations (allowed: at most " +
+                           std::to_string(limits::kMaxOrientations) + ")");
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return out;
-}
-
-namespace {
-const char kSpaces[] = "                                                                                                                                ";
-}  // namespace
-
-void Table::Print(std::ostream& os) const {
-  std::vector<size_t> width(header_.size(), 0);
-  auto measure = [&](const std::vector<std::string>& row) {
-    for (size_t i = 0; i < row.size() && i < width.size(); ++i) {
-      // Count UTF-8 code points, not bytes, so that "°" takes one column.
-      size_t n = 0;
-      for (unsigned char c : row[i]) n += (c & 0xC0) != 0x80;
-      width[i] = std::max(width[i], n);
-    }
-  };
-  measure(header_);
-  for (const auto& r : rows_) measure(r);
-  auto print = [&](const std::vector<std::string>& row) {
-    for (size_t i = 0; i < row.size(); ++i) {
-      size_t n = 0;
-      for (unsigned char c : row[i]) n += (c & 0xC0) != 0x80;
-      os << row[i];
-      if (i + 1 < row.size())
-        for (size_t pad = width[i] - n + 2; pad > 0;) {
-          const size_t k = std::min(pad, sizeof kSpaces - 1);
-          os.write(kSpaces, static_cast<std::streamsize>(k));
-          pad -= k;
-        }
-    }
-    os << "\n";
-  };
-  print(header_);
-  size_t total = 0;
-  for (size_t w : width) total += w + 2;
-  os << std::string(total > 2 ? total - 2 : 0, '-') << "\n";
-  for (const auto& r : rows_) print(r);
-}
-
-std::string Fixed(double v, int decimals) {
-  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // no "-0.00"
-  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  // std::to_chars: the same digits as the iostream fixed format, without a stream per number.
-  char buf[352];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
-  return std::string(buf, r.ptr);
-}
-
-std::string VecStr(const network::Vec3& v, int decimals) {
-  return "(" + Fixed(v.x(), decimals) + ", " + Fixed(v.y(), decimals) + ", " +
-         Fixed(v.z(), decimals) + ")";
-}
-
-double Round(double v, int decimals) {
-  double f = std::pow(10.0, decimals);
-  double r = std::round(v * f) / f;
-  return r == 0 ? 0.0 : r;
-}
-
-nlohmann::json VecJson(const network::Vec3& v, int decimals) {
-  return nlohmann::json::array({Round(v.x(), decimals), Round(v.y(), decimals), Round(v.z(), decimals)});
 }
 
 }  // namespace pipeclimb::cli

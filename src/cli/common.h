@@ -1,74 +1,66 @@
-// Shared pieces of the subcommands: exit codes, loading networks, error reporting, output files.
+// Shared pieces of the subcommands: exit codes, error mapping, loading studies, option values.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <functional>
-#include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "core/errors.h"
 #include "core/files.h"
-#include "network/route.h"
+#include "core/json_write.h"
 #include "robot/robot.h"
+#include "study/study.h"
 
 namespace pipeclimb::cli {
 
-/// Exit codes for every command (SPEC.md §3).
+/// Exit codes for every command (docs/formats.md, "Exit codes").
 enum ExitCode : int { kOk = 0, kCheckFailed = 1, kInvalidInput = 2, kInternal = 3 };
-
-using pipeclimb::OutputError;
 
 /// Runs `body`, mapping InputError to exit 2, OutputError to 3 and any other exception (running
 /// out of memory included) to exit 3 as an internal error, with the message on stderr; then checks
-/// that everything written to standard output got there (else exit 3).
+/// that everything written to standard output got there (else exit 3). A PCF option that does not
+/// fit the file is reported under its command-line flag.
 int Guarded(const std::function<int()>& body);
 
-/// Loads, validates and builds the route of a network file (throws InputError).
-network::Route LoadRoute(const std::string& path);
+/// The command-line flag of a PCF import option ("start" -> "--start").
+std::string PcfFlag(const std::string& option);
 
 /// The built-in MPC-III, or the robot file given with --robot (throws InputError).
 robot::Robot LoadRobotOption(const std::string& path);
 
-/// Throws InputError (naming the file) when the route is shorter than the robot.
-void CheckRouteFitsRobot(const network::Route& route, const robot::Robot& robot);
+/// --wall and --tolerance-mm: how a study measures the wall.
+struct WallOptions {
+  std::string wall = "auto";  ///< auto | mesh
+  double tolerance_mm = 0.2;
+  study::Options ToStudy() const;
+};
+void AddWallOptions(CLI::App* sub, WallOptions* opt);
+
+/// A study of each network file (all loaded and validated before any work), with the robot.
+std::vector<std::unique_ptr<study::Study>> LoadStudies(const std::vector<std::string>& paths,
+                                                       const robot::Robot& robot,
+                                                       const study::Options& options = {});
 
 /// Orientations from --mu ("0,30,60", "all") and --sweep STEP_DEG (0 = not given).
 std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg);
-
-/// Checks single-file outputs and folders before any work (files::CheckOutputFiles).
-using files::CheckOutputFiles;
-using files::WriteFileAtomic;
-
-/// Throws OutputError (with the reason) when a write to standard output has failed: long outputs
-/// call it as they go, so a full disk or a closed pipe stops the run early.
-void CheckStdout();
-
-/// Writes JSON to standard output (invalid UTF-8 in strings replaced, never an error).
-void PrintJson(const nlohmann::json& j);
 
 /// Throws InputError when `count` exceeds `limit`: `what` says what was counted, `fix` what to
 /// change ("a larger --step-mm").
 void CheckLimit(double count, double limit, const std::string& option, const std::string& what,
                 const std::string& fix);
+/// Throws InputError when `orientations` x the body-centre stations at `step_mm` exceed
+/// limits::kMaxPoseSolves (counted before any station is made).
+void CheckPoseWork(study::Study& study, size_t orientations, double step_mm);
 
-/// Fixed-width text table with a header row.
-class Table {
- public:
-  explicit Table(std::vector<std::string> header) : header_(std::move(header)) {}
-  void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
-  void Print(std::ostream& os) const;
+/// Throws OutputError (with the reason) when a write to standard output has failed: long outputs
+/// call it as they go, so a full disk or a closed pipe stops the run early.
+void CheckStdout();
 
- private:
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
+/// One JSON document per study on standard output (an array for several), and a newline.
+void PrintJsonDocs(size_t count, const std::function<void(JsonWriter&, size_t)>& write);
 
-std::string Fixed(double v, int decimals);
-std::string VecStr(const network::Vec3& v, int decimals);
-nlohmann::json VecJson(const network::Vec3& v, int decimals);
-/// Rounds to `decimals` places (for stable JSON output).
-double Round(double v, int decimals);
+using files::CheckOutputFiles;
 
 }  // namespace pipeclimb::cli

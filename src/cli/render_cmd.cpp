@@ -4,9 +4,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "cli/analysis_common.h"
 #include "cli/commands.h"
+#include "cli/common.h"
 #include "cli/options.h"
+#include "core/format.h"
 #include "core/limits.h"
 #include "core/text.h"
 #include "render/render.h"
@@ -35,7 +36,10 @@ int RunRender(const RenderCmdOptions& opt) {
     const auto h = x == std::string::npos ? std::nullopt : text::ParseWhole(opt.size.substr(x + 1));
     const bool digits = opt.size.find_first_not_of("0123456789x") == std::string::npos;
     if (!digits || !w || !h || *w < 64 || *h < 64 || *w > 7680 || *h > 4320)
-      throw InputError("command line", {}, "--size", "\"" + text::Shown(opt.size) + "\" is not a frame size (allowed: WxH, 64x64 to 7680x4320, e.g. 1280x720)");
+      throw InputError(
+          "command line", {}, "--size",
+          "\"" + text::Shown(opt.size) +
+              "\" is not a frame size (allowed: WxH, 64x64 to 7680x4320, e.g. 1280x720)");
     ro.width = static_cast<int>(*w);
     ro.height = static_cast<int>(*h);
   }
@@ -45,40 +49,45 @@ int RunRender(const RenderCmdOptions& opt) {
   int items = 0;
   while (std::getline(ws, item, ',')) {
     ++items;
-    if (item == "overview") ro.overview = true;
-    else if (item == "frames") ro.frame_images = true;
-    else if (item == "video") ro.video = true;
-    else if (item == "charts") ro.charts = true;
-    else throw InputError("command line", {}, "--what", "\"" + text::Shown(item) + "\" is not allowed (allowed: overview, frames, video, charts)");
+    if (item == "overview")
+      ro.overview = true;
+    else if (item == "frames")
+      ro.frame_images = true;
+    else if (item == "video")
+      ro.video = true;
+    else if (item == "charts")
+      ro.charts = true;
+    else
+      throw InputError("command line", {}, "--what",
+                       "\"" + text::Shown(item) +
+                           "\" is not allowed (allowed: overview, frames, video, charts)");
   }
   if (items == 0)
-    throw InputError("command line", {}, "--what", "\"\" names nothing to render (allowed: a comma-separated list of overview, frames, video, charts)");
+    throw InputError("command line", {}, "--what",
+                     "\"\" names nothing to render (allowed: a comma-separated list of overview, "
+                     "frames, video, charts)");
   if (ro.frame_images || ro.video)
     CheckLimit(static_cast<double>(ro.frames) * ro.width * ro.height, limits::kMaxRenderPixels,
-               "--frames", "pixels to render (frames x width x height)", "fewer --frames or a smaller --size");
+               "--frames", "pixels to render (frames x width x height)",
+               "fewer --frames or a smaller --size");
   // The output folder is checked before any work; nothing is touched if it is refused.
   const files::OutputDir out(opt.out, "--out", {opt.network, opt.robot});
-  robot::Robot robot = LoadRobotOption(opt.robot);
-  AnalysedRoute ar(opt.network, opt.wall);
-  CheckRouteFitsRobot(ar.route, robot);
-  // The pictures need the bore mesh whatever the wall mode.
-  std::unique_ptr<geometry::Bore> own;
-  const geometry::Bore* bore = ar.bore.get();
-  if (!bore) {
-    own = std::make_unique<geometry::Bore>(ar.route, geometry::MeshOptions{opt.wall.tolerance_mm});
-    bore = own.get();
-  }
+  const robot::Robot robot = LoadRobotOption(opt.robot);
+  study::Study study(opt.network, robot, opt.wall.ToStudy());
+  study.timeline();  // the route fits the robot
   auto t0 = std::chrono::steady_clock::now();
+  const render::Scene scene = render::GatherScene(study, ro);  // the study computes, render draws
   render::RenderOutputs res;
   // Rendered into a fresh folder, then swapped in for --out: a failed run leaves the old one.
   out.Build([&](const std::string& tmp) {
     ro.out_dir = tmp;
-    res = render::RenderNetwork(ar.route, robot, *ar.wall, *bore, ro);
+    res = render::RenderNetwork(scene, ro);
   });
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& f : res.files) std::cout << out.path() << "/" << f << "\n";
-  std::cerr << "pipeclimb: rendered " << res.files.size() << " files in " << Fixed(secs, 2) << " s ("
-            << Fixed(1e3 * res.frame_seconds, 1) << " ms per frame at " << ro.width << "x" << ro.height << ")\n";
+  std::cerr << "pipeclimb: rendered " << res.files.size() << " files in " << format::Fixed(secs, 2)
+            << " s (" << format::Fixed(1e3 * res.frame_seconds, 1) << " ms per frame at "
+            << ro.width << "x" << ro.height << ")\n";
   return kOk;
 }
 
@@ -86,12 +95,15 @@ int RunRender(const RenderCmdOptions& opt) {
 
 void SetupRender(CLI::App& app, Runner* run) {
   auto opt = std::make_shared<RenderCmdOptions>();
-  CLI::App* sub = app.add_subcommand("render", "3-D overview, frames and a video of the traverse (OSMesa, offscreen), and charts (OpenCV)");
+  CLI::App* sub = app.add_subcommand(
+      "render",
+      "3-D overview, frames and a video of the traverse (OSMesa, offscreen), and charts (OpenCV)");
   sub->add_option("network", opt->network, "Network file")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 30)")
       ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
-  sub->add_option("--frames", opt->frames, "Frames of the traverse (default 24)")->check(Whole(1, 10000));
+  sub->add_option("--frames", opt->frames, "Frames of the traverse (default 24)")
+      ->check(Whole(1, 10000));
   sub->add_option("--size", opt->size, "Frame size WxH (default 1280x720)");
   sub->add_option("--out", opt->out,
                   "Output folder: missing, empty, or one pipeclimb wrote (then replaced whole)")

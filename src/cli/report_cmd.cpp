@@ -55,14 +55,21 @@ int RunReport(const ReportCmdOptions& opt) {
 
 void SetupReport(CLI::App& app, Runner* run) {
   auto opt = std::make_shared<ReportCmdOptions>();
-  CLI::App* sub = app.add_subcommand("report", "Batch HTML report over networks: index.html and a page per network");
+  CLI::App* sub = app.add_subcommand(
+      "report", "Batch HTML report over networks: index.html and a page per network");
   sub->add_option("networks", opt->networks, "Network files")->required();
-  sub->add_option("--out", opt->out, "Report folder (default out/report): missing, empty, or one pipeclimb wrote; replaced whole when the new report is complete");
+  sub->add_option("--out", opt->out,
+                  "Report folder (default out/report): missing, empty, or one pipeclimb wrote; "
+                  "replaced whole when the new report is complete");
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu, "Orientations for the speed tables (default 0,30,60)");
-  sub->add_option("--jobs", opt->jobs, "Networks analysed in parallel (default: the core count)")->check(Whole(1, 256));
-  sub->add_option("--render-mu", opt->render_mu, "Orientation of the pictures and the simulation (default 30)")->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
-  sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")->check(Whole(1, 1000));
+  sub->add_option("--jobs", opt->jobs, "Networks analysed in parallel (default: the core count)")
+      ->check(Whole(1, 256));
+  sub->add_option("--render-mu", opt->render_mu,
+                  "Orientation of the pictures and the simulation (default 30)")
+      ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
+  sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")
+      ->check(Whole(1, 1000));
   sub->callback([opt, run] { *run = [opt] { return RunReport(*opt); }; });
 }
 

@@ -4,6 +4,7 @@
 
 #include "cli/commands.h"
 #include "cli/common.h"
+#include "records/records.h"
 
 namespace pipeclimb::cli {
 
@@ -11,14 +12,16 @@ void SetupRobot(CLI::App& app, Runner* run) {
   auto robot_file = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand("robot", "Robot parameters");
   CLI::App* show = sub->add_subcommand(
-      "show", "Print the robot (default: the built-in MPC-III) as a pipeclimb-robot/1 file, with "
-              "the source of every value");
-  show->add_option("--robot", *robot_file, "Robot file to read (fields it omits keep the MPC-III values)");
+      "show",
+      "Print the robot (default: the built-in MPC-III) as a pipeclimb-robot/1 file, with "
+      "the source of every value");
+  show->add_option("--robot", *robot_file,
+                   "Robot file to read (fields it omits keep the MPC-III values)");
   sub->require_subcommand(1);
   show->callback([robot_file, run] {
     *run = [robot_file] {
       robot::Robot r = LoadRobotOption(*robot_file);
-      PrintJson(robot::RobotToJson(r));
+      PrintJsonDocs(1, [&](JsonWriter& w, size_t) { records::WriteRobotJson(w, r); });
       return kOk;
     };
   });

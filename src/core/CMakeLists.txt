@@ -1,5 +1,6 @@
-# The ground floor: errors, limits, text, safe input and output. Every other layer sits on it.
+# The ground floor: located errors and invariants, typed ids, units, number formatting, strict
+# JSON reading with locations, streamed JSON and text output, safe input and output files, limits.
 find_package(Threads REQUIRED)
-add_library(pc_core STATIC errors.cpp files.cpp text.cpp)
-target_include_directories(pc_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pc_core PUBLIC Threads::Threads nlohmann_json::nlohmann_json)
+pipeclimb_library(core
+  SOURCES errors.cpp files.cpp format.cpp json_doc.cpp json_reader.cpp json_write.cpp table.cpp text.cpp
+  PUBLIC_LIBS Threads::Threads Eigen3::Eigen nlohmann_json::nlohmann_json)

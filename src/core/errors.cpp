@@ -19,6 +19,11 @@ InputError::InputError(std::string file, SourceLoc loc, std::string field, std::
       field_(std::move(field)),
       message_(std::move(message)) {}
 
+void FailInvariant(const char* condition, const char* file, int line, const std::string& message) {
+  throw InternalError(std::string("invariant (") + condition + ") failed at " + file + ":" +
+                      std::to_string(line) + ": " + message);
+}
+
 std::string Warning::ToString() const { return Format(file, loc, field, message); }
 
 }  // namespace pipeclimb

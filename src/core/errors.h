@@ -37,6 +37,16 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A broken invariant of our own: a bug, never the user's input (exit 3, "internal error").
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+/// Throws InternalError naming the condition, the source place and `message`.
+[[noreturn]] void FailInvariant(const char* condition, const char* file, int line,
+                                const std::string& message);
+
 /// A warning about the input that does not stop the run (same location fields as InputError).
 struct Warning {
   std::string file;
@@ -47,3 +57,10 @@ struct Warning {
 };
 
 }  // namespace pipeclimb
+
+/// PC_DEMAND(cond, message): our own invariant (a bug when it fails), distinct from caller input,
+/// which throws InputError (as Drake's DRAKE_DEMAND is distinct from DRAKE_THROW_UNLESS).
+#define PC_DEMAND(condition, message)                                                        \
+  do {                                                                                       \
+    if (!(condition)) ::pipeclimb::FailInvariant(#condition, __FILE__, __LINE__, (message)); \
+  } while (false)

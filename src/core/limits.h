@@ -11,6 +11,8 @@ namespace pipeclimb::limits {
 inline constexpr std::size_t kMaxNetworkBytes = 32u << 20;
 /// Robot files.
 inline constexpr std::size_t kMaxRobotBytes = 1u << 20;
+/// Every co-ordinate of a route, mm.
+inline constexpr double kMaxCoordinateMm = 1.0e8;
 /// Fittings in one route.
 inline constexpr int kMaxFittings = 100000;
 /// Orientations in one command (a --sweep of 0.1° over the 120° period).

@@ -2,14 +2,21 @@
 
 #include <stdexcept>
 
+#include "core/errors.h"
+#include "core/units.h"
+
 namespace pipeclimb::dynamics {
 
 std::string_view ToString(Layout l) {
   switch (l) {
-    case Layout::k3ood: return "3ood";
-    case Layout::kCascade: return "cascade";
-    case Layout::kLocked: return "locked";
-    case Layout::kScheduled: return "scheduled";
+    case Layout::k3ood:
+      return "3ood";
+    case Layout::kCascade:
+      return "cascade";
+    case Layout::kLocked:
+      return "locked";
+    case Layout::kScheduled:
+      return "scheduled";
   }
   return "?";
 }
@@ -19,7 +26,8 @@ Layout ParseLayout(const std::string& name) {
   if (name == "cascade") return Layout::kCascade;
   if (name == "locked") return Layout::kLocked;
   if (name == "scheduled") return Layout::kScheduled;
-  throw std::invalid_argument("\"" + name + "\" is not a drive (allowed: 3ood, cascade, locked, scheduled)");
+  throw InputError("command line", {}, "--drive",
+                   "\"" + name + "\" is not a drive (allowed: 3ood, cascade, locked, scheduled)");
 }
 
 Eigen::Vector3d DriveMap::Particular() const {
@@ -28,7 +36,7 @@ Eigen::Vector3d DriveMap::Particular() const {
 
 DriveMap MakeDrive(Layout layout, const robot::Robot& robot, int z,
                    const Eigen::Vector3d& scheduled) {
-  const double wu = robot.input_rpm * 2 * M_PI / 60.0;
+  const double wu = units::RadPerS(robot.input_rpm);
   const double k = robot.reduction_k, j = robot.output_ratio_j;
   DriveMap d;
   d.layout = layout;
@@ -59,7 +67,8 @@ DriveMap MakeDrive(Layout layout, const robot::Robot& robot, int z,
   return d;
 }
 
-SideGearModel::SideGearModel(const robot::Robot& robot) : k(robot.reduction_k), j(robot.output_ratio_j) {
+SideGearModel::SideGearModel(const robot::Robot& robot)
+    : k(robot.reduction_k), j(robot.output_ratio_j) {
   ring.setZero();
   ring(0, 0) = ring(0, 1) = 1;  // w1 + w2
   ring(1, 2) = ring(1, 3) = 1;  // w3 + w4
@@ -79,8 +88,8 @@ Eigen::Matrix<double, 6, 1> SideGearModel::SideGears(const Eigen::Vector3d& omeg
   Eigen::Matrix<double, 6, 1> rhs;
   rhs << Eigen::Vector3d::Constant(2 * omega_u / k), omega_out;
   Eigen::Matrix<double, 6, 1> w = A.completeOrthogonalDecomposition().solve(rhs);
-  if ((A * w - rhs).norm() > 1e-9 * (1 + rhs.norm()))
-    throw std::invalid_argument("output speeds do not sum to 3 j omega_u / k");
+  PC_DEMAND((A * w - rhs).norm() <= 1e-9 * (1 + rhs.norm()),
+            "output speeds that sum to 3 j omega_u / k");
   return w;
 }
 

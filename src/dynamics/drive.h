@@ -1,5 +1,5 @@
-// Drive layouts as linear maps (MODEL.md §4): output speeds omega (rad/s, one per track A, B, C)
-// satisfy C omega = b. One solver serves them all.
+// Drive layouts as linear maps (docs/model.md §4): output speeds omega (rad/s, one per track A, B,
+// C) satisfy C omega = b. One solver serves them all.
 #pragma once
 
 #include <Eigen/Dense>
@@ -12,7 +12,7 @@ namespace pipeclimb::dynamics {
 
 enum class Layout { k3ood, kCascade, kLocked, kScheduled };
 std::string_view ToString(Layout l);
-/// "3ood", "cascade", "locked", "scheduled"; throws std::invalid_argument otherwise.
+/// "3ood", "cascade", "locked", "scheduled"; throws InputError otherwise.
 Layout ParseLayout(const std::string& name);
 
 /// The constraint rows C (m x 3) and right-hand side b (m) of a layout for input speed omega_u

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include "analysis/envelope.h"
 #include "kinematics/paths.h"
+#include "mechanics/poses.h"
 
 namespace pipeclimb::dynamics {
 namespace {
 
-constexpr double kG = analysis::kGravity;
+constexpr double kG = units::kGravity;
 
 // What the dynamics needs at a body-centre station (s in mm).
 struct Station {
@@ -24,11 +24,11 @@ struct Station {
 
 class Table {
  public:
-  Table(const network::Route& route, const robot::Robot& robot, const analysis::WallModel& wall,
+  Table(const network::Route& route, const robot::Robot& robot, const mechanics::WallModel& wall,
         double mu, double design_mu, double step) {
-    analysis::PoseSolver solver(route, robot, wall);
-    auto stations = analysis::Stations(route, robot, step);
-    analysis::OrientationEnvelope env = analysis::ComputeEnvelope(solver, stations, mu);
+    mechanics::PoseSolver solver(route, robot, wall);
+    auto stations = mechanics::Stations(route, robot, step);
+    mechanics::OrientationEnvelope env = mechanics::ComputeEnvelope(solver, stations, mu);
     for (const auto& p : env.poses) {
       network::Pose pose = route.At(p.s);
       Station st;
@@ -37,7 +37,8 @@ class Table {
       // it, so entering a bend its speed changes over one module length, not in a jump.
       const int kSub = 31;
       const double L = robot.module_length_mm;
-      for (int i = 0; i < 3; ++i) st.normal_n[i] = p.modules[i].normal_n, st.w[i] = 0, st.w_design[i] = 0;
+      for (int i = 0; i < 3; ++i)
+        st.normal_n[i] = p.modules[i].normal_n, st.w[i] = 0, st.w_design[i] = 0;
       for (int k = 0; k < kSub; ++k) {
         network::Pose q = route.At(p.s - 0.5 * L + L * (k + 0.5) / kSub);
         auto u = kinematics::ModuleDirections(q.f, mu);
@@ -97,7 +98,7 @@ double Energy::BalanceError() const {
 }
 
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
-                   const analysis::WallModel& wall, double mu_deg, const SimOptions& opt) {
+                   const mechanics::WallModel& wall, double mu_deg, const SimOptions& opt) {
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
   const Table table(route, robot, wall, mu_deg, opt.design_mu_deg, opt.station_step_mm);
   const double m = robot.mass_kg;
@@ -108,10 +109,10 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   const double crr = robot.rolling_resistance_coefficient;
   const double w_out = robot.OutputRadPerS();  // nominal output speed
 
-  if (opt.dc_motor && opt.layout == Layout::kScheduled)
-    throw std::invalid_argument("the scheduled drive has three speed-controlled motors: no DC motor line");
+  PC_DEMAND(!(opt.dc_motor && opt.layout == Layout::kScheduled),
+            "the scheduled drive has three speed-controlled motors: no DC motor line");
   DriveMap drive = MakeDrive(opt.layout, robot, opt.cascade_z, Eigen::Vector3d::Constant(w_out));
-  const double wu_nom = robot.input_rpm * 2 * M_PI / 60.0;
+  const double wu_nom = units::RadPerS(robot.input_rpm);
   const Eigen::Vector3d omega_p = drive.Particular();
   // Generalised speeds z: the free output motions (null space of C), and with a DC motor also the
   // input speed itself: omega = E z (+ omega_p for a speed source).
@@ -128,7 +129,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   if (opt.dc_motor) M(0, 0) += robot.motor_inertia_kg_m2;
   Eigen::MatrixXd Mq_inv;
   if (nq > 0) Mq_inv = M.inverse();
-  const double wnl = robot.motor_no_load_rpm * 2 * M_PI / 60.0;
+  const double wnl = units::RadPerS(robot.motor_no_load_rpm);
   auto motor_torque = [&](double wu) { return robot.motor_stall_torque_nm * (1 - wu / wnl); };
 
   // State x = [s (m), v (m/s), q (free output coordinates)].
@@ -183,7 +184,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   if (opt.dc_motor) {
     x[2] = wu_nom;  // motor at the nominal speed, free modes at rest
   } else if (nq > 0) {
-    x.tail(nq) = Fr.completeOrthogonalDecomposition().solve(Eigen::Vector3d::Constant(w_out) - omega_p);
+    x.tail(nq) =
+        Fr.completeOrthogonalDecomposition().solve(Eigen::Vector3d::Constant(w_out) - omega_p);
   }
   const double s_end = 1e-3 * tl.end_s_mm;
   const double t_max = opt.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
@@ -213,7 +215,9 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   record(cur, 0, x[1]);
   Eigen::VectorXd scale(nx);
   scale << 1e-3, 1e-3, Eigen::VectorXd::Constant(nq, 1e-2);
-  auto merit = [&](const Eigen::VectorXd& G) { return (G.array() / scale.array()).matrix().squaredNorm(); };
+  auto merit = [&](const Eigen::VectorXd& G) {
+    return (G.array() / scale.array()).matrix().squaredNorm();
+  };
   // One backward-Euler step of size h: G(y) = y - x - h f(y) = 0 by Newton with a
   // finite-difference Jacobian and a backtracking line search (the traction law saturates, so
   // plain Newton overshoots). False when it does not converge.
@@ -314,13 +318,16 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     const auto& n = st.normal_n;
     double cap;
     switch (opt.layout) {
-      case Layout::k3ood: cap = 3 * mu_f * std::min({n[0], n[1], n[2]}); break;
+      case Layout::k3ood:
+        cap = 3 * mu_f * std::min({n[0], n[1], n[2]});
+        break;
       case Layout::kCascade: {
         int z = opt.cascade_z;
         cap = 4 * std::min({0.5 * mu_f * n[z], mu_f * n[(z + 1) % 3], mu_f * n[(z + 2) % 3]});
         break;
       }
-      default: cap = mu_f * (n[0] + n[1] + n[2]);
+      default:
+        cap = mu_f * (n[0] + n[1] + n[2]);
     }
     double need = m * kG * st.climb + crr * (n[0] + n[1] + n[2]);
     sum.climb_margin = std::min(sum.climb_margin, cap / need);

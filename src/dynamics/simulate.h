@@ -1,4 +1,4 @@
-// The load-driven simulation (MODEL.md §5): body along s, output shafts through the drive
+// The load-driven simulation (docs/model.md §5): body along s, output shafts through the drive
 // layout's constraint, regularised Coulomb traction with normal forces from the suspension model,
 // gravity and rolling resistance; backward Euler with Newton (the output modes are stiff).
 // SI units inside; the results carry their units in their names.
@@ -7,8 +7,8 @@
 #include <array>
 #include <vector>
 
-#include "analysis/wall.h"
 #include "dynamics/drive.h"
+#include "mechanics/wall.h"
 #include "network/route.h"
 #include "robot/robot.h"
 
@@ -16,10 +16,10 @@ namespace pipeclimb::dynamics {
 
 struct SimOptions {
   Layout layout = Layout::k3ood;
-  int cascade_z = 0;           ///< cascade: the track on the first differential's own output
-  double design_mu_deg = 0;    ///< scheduled: the orientation its speeds were computed for
+  int cascade_z = 0;         ///< cascade: the track on the first differential's own output
+  double design_mu_deg = 0;  ///< scheduled: the orientation its speeds were computed for
   double dt_s = 0.01;
-  double station_step_mm = 5;  ///< spacing of the suspension poses the normal forces come from
+  double station_step_mm = 5;    ///< spacing of the suspension poses the normal forces come from
   double time_limit_factor = 4;  ///< stop (stalled) after this many times the kinematic time
   bool record = true;
   /// The motor: a speed source at the robot's input_rpm (default), or the DC motor line
@@ -45,8 +45,9 @@ struct SimSummary {
   double distance_mm = 0;       ///< body-centre travel
   Energy energy;
   std::array<double, 3> rms_slip_mm_s{}, max_slip_mm_s{};
-  double lost_mm = 0;      ///< integral of the mean slip: how far the tracks ran ahead of the body
-  double climb_margin = 0;  ///< least (traction capacity of the layout) / (weight along the pipe + rolling) in climbs
+  double lost_mm = 0;  ///< integral of the mean slip: how far the tracks ran ahead of the body
+  double climb_margin =
+      0;  ///< least (traction capacity of the layout) / (weight along the pipe + rolling) in climbs
 };
 
 struct SimResult {
@@ -55,6 +56,6 @@ struct SimResult {
 };
 
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
-                   const analysis::WallModel& wall, double mu_deg, const SimOptions& options);
+                   const mechanics::WallModel& wall, double mu_deg, const SimOptions& options);
 
 }  // namespace pipeclimb::dynamics

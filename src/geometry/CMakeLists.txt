@@ -1,4 +1,2 @@
-# The only library that links CGAL (STYLE.md).
-add_library(pc_geometry STATIC bore.cpp)
-target_include_directories(pc_geometry PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(pc_geometry PUBLIC pc_network PRIVATE CGAL::CGAL)
+# The only library that links CGAL (docs/design.md).
+pipeclimb_library(geometry SOURCES bore.cpp DEPS core network PRIVATE_LIBS CGAL::CGAL)

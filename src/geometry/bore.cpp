@@ -1,10 +1,5 @@
-// The only translation unit that includes CGAL (STYLE.md): bore meshes, AABB tree, mesh IO.
+// The only translation unit that includes CGAL (docs/design.md): bore meshes, AABB tree, mesh IO.
 #include "geometry/bore.h"
-
-#include "core/errors.h"
-#include "core/files.h"
-#include "core/limits.h"
-#include "core/text.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -18,15 +13,20 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/boost/graph/helpers.h>
-#include <Eigen/Geometry>
+#include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <stdexcept>
-#include <unistd.h>
+
+#include "core/errors.h"
+#include "core/files.h"
+#include "core/limits.h"
+#include "core/text.h"
 
 namespace pipeclimb::geometry {
 namespace {
@@ -163,8 +163,8 @@ Mesh ToSurfaceMesh(const TriangleMesh& t) {
     const auto& f = t.faces[i];
     FI face = m.add_face(VI(f[0]), VI(f[1]), VI(f[2]));
     if (face == Mesh::null_face())
-      throw std::runtime_error("bore mesh: face " + std::to_string(i) + " of route[" +
-                               std::to_string(t.face_fitting[i]) + "] makes the mesh non-manifold");
+      throw InternalError("bore mesh: face " + std::to_string(i) + " of route[" +
+                          std::to_string(t.face_fitting[i]) + "] makes the mesh non-manifold");
     fit[face] = t.face_fitting[i];
     port[face] = t.face_port[i];
   }
@@ -252,7 +252,7 @@ struct Bore::Impl {
     const network::Fitting& f = net.fittings[i];
     const network::FittingGeom& g = route->fittings()[i];
     const auto& segs = route->segments();
-    switch (f.type) {
+    switch (f.type()) {
       case FittingType::kPipe:
       case FittingType::kReducer: {
         std::vector<int> a = s.JointRing(i);
@@ -281,7 +281,7 @@ struct Bore::Impl {
         // Straight flange, then a 2:1 semi-ellipsoidal head of depth r/2 ending at E.
         const network::Joint& in = route->joints()[i];
         const double r = in.bore_radius, a = 0.5 * r;
-        const double flange = f.length_mm - a;
+        const double flange = f.run_mm() - a;
         std::vector<int> prev = s.JointRing(i);
         const Vec3 head0 = in.p + flange * in.f.t;
         if (flange > 1e-9) {
@@ -316,41 +316,41 @@ struct Bore::Impl {
     const network::FittingGeom& g = route->fittings()[i];
     const network::Joint& in = route->joints()[i];
     const network::Joint& out = route->joints()[i + 1];
-    const double r_run = in.bore_radius, r_b = f.branch.bore_radius_mm();
-    const double C = f.length_mm, M = f.outlet_mm;
+    const network::Tee& spec = *f.get<network::Tee>();
+    const double r_run = in.bore_radius, r_b = spec.branch.bore_radius_mm();
+    const double C = spec.center_to_end_mm, M = spec.outlet_mm;
     const Vec3 run_end = g.tee_center + C * g.run_dir;
     const Vec3 branch_end = g.tee_center + M * g.branch_dir;
 
     std::vector<Vec3> run_a = s.JointRingPoints(i);
     std::vector<Vec3> run_b =
-        f.follow_branch ? RingPoints(run_end, in.f, r_run, n) : s.JointRingPoints(i + 1);
+        spec.follow_branch ? RingPoints(run_end, in.f, r_run, n) : s.JointRingPoints(i + 1);
     Frame bf;
-    if (f.follow_branch) {
+    if (spec.follow_branch) {
       bf = out.f;
     } else {
       bf.t = g.branch_dir;
       bf.e1 = g.run_dir;
       bf.e2 = bf.t.cross(bf.e1);
     }
-    std::vector<Vec3> br_b = f.follow_branch ? s.JointRingPoints(i + 1)
-                                             : RingPoints(branch_end, bf, r_b, n);
+    std::vector<Vec3> br_b =
+        spec.follow_branch ? s.JointRingPoints(i + 1) : RingPoints(branch_end, bf, r_b, n);
     std::vector<Vec3> br_a = RingPoints(g.tee_center, bf, r_b, n);
 
     Mesh run = ClosedTube(run_a, in.p, run_b, run_end);
     Mesh branch = ClosedTube(br_a, g.tee_center, br_b, branch_end);
     Mesh tee;
     if (!PMP::corefine_and_compute_union(run, branch, tee))
-      throw std::runtime_error("bore mesh: the union of the tee's run and branch failed at route[" +
-                               std::to_string(i) + "]");
+      throw InternalError("bore mesh: the union of the tee's run and branch failed at route[" +
+                          std::to_string(i) + "]");
     // Equal run and branch bores are tangent at the sides: rounding the exact intersection
     // there can leave zero-length edges; collapse them.
     PMP::remove_degenerate_faces(tee);
     tee.collect_garbage();
 
-    std::vector<PortPlane> planes = {
-        {in.p, -in.f.t, r_run, false},
-        {run_end, g.run_dir, r_run, f.follow_branch},
-        {branch_end, g.branch_dir, r_b, !f.follow_branch}};
+    std::vector<PortPlane> planes = {{in.p, -in.f.t, r_run, false},
+                                     {run_end, g.run_dir, r_run, spec.follow_branch},
+                                     {branch_end, g.branch_dir, r_b, !spec.follow_branch}};
     std::map<std::array<double, 3>, int> shared;
     auto share = [&](int j) {
       for (int v : s.JointRing(j)) {
@@ -399,7 +399,7 @@ struct Bore::Impl {
     EmitFitting(s, i);
     const auto& joints = route->joints();
     s.Disc(s.JointRing(i), joints[i].p, false, i, true);
-    if (route->network().fittings[i].type != FittingType::kCap)
+    if (route->network().fittings[i].type() != FittingType::kCap)
       s.Disc(s.JointRing(i + 1), joints[i + 1].p, true, i, true);
     return std::move(s.mesh);
   }
@@ -415,7 +415,7 @@ struct Bore::Impl {
     for (int i = 0; i < count; ++i) EmitFitting(s, i);
     const auto& joints = route->joints();
     s.Disc(s.JointRing(0), joints[0].p, false, 0, true);
-    if (route->network().fittings.back().type != FittingType::kCap)
+    if (route->network().fittings.back().type() != FittingType::kCap)
       s.Disc(s.JointRing(count), joints[count].p, true, count - 1, true);
     return std::move(s.mesh);
   }
@@ -446,7 +446,7 @@ MeshStats StatsOf(const TriangleMesh& t) {
   Mesh m;
   try {
     m = ToSurfaceMesh(t);
-  } catch (const std::runtime_error&) {
+  } catch (const InternalError&) {
     MeshStats bad;
     bad.vertices = t.vertices.size();
     bad.faces = t.faces.size();
@@ -490,12 +490,14 @@ MeshStats StatsOf(const Mesh& m) {
 
 Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Impl>()) {
   if (!(options.tolerance_mm > 0) || !std::isfinite(options.tolerance_mm))
-    throw std::invalid_argument("tessellation tolerance must be a positive number of mm");
+    PC_DEMAND(false, "a positive tessellation tolerance (the options check it)");
   impl_->route = &route;
   impl_->options = options;
   double r_max = 0;
   for (const auto& j : route.joints()) r_max = std::max(r_max, j.bore_radius);
-  for (const auto& f : route.network().fittings) r_max = std::max(r_max, f.branch.bore_radius_mm());
+  for (const auto& f : route.network().fittings)
+    if (const network::Tee* t = f.get<network::Tee>())
+      r_max = std::max(r_max, t->branch.bore_radius_mm());
   // Ring polygon sagitta within half the tolerance (the other half goes along arcs).
   double half = 0.5 * options.tolerance_mm;
   double dth = 2 * std::acos(std::max(-1.0, 1 - half / r_max));
@@ -505,7 +507,7 @@ Bore::Bore(const Route& route, MeshOptions options) : impl_(std::make_unique<Imp
   for (const auto& seg : route.segments())
     if (seg.kind == network::Segment::Kind::kArc) rings += impl_->ArcSteps(seg);
   for (const auto& f : route.network().fittings)
-    if (f.type == FittingType::kCap || f.type == FittingType::kTee)
+    if (f.type() == FittingType::kCap || f.type() == FittingType::kTee)
       rings += 2 + 0.5 * M_PI / std::sqrt(4 * options.tolerance_mm / f.pipe.bore_radius_mm());
   const double faces = 2.0 * impl_->n * rings;
   if (faces > limits::kMaxMeshFaces)
@@ -526,7 +528,9 @@ Bore& Bore::operator=(Bore&&) noexcept = default;
 double Bore::tolerance_mm() const { return impl_->options.tolerance_mm; }
 int Bore::ring_vertices() const { return impl_->n; }
 
-MeshStats Bore::FittingStats(int fitting) const { return StatsOf(impl_->BuildFittingMesh(fitting)); }
+MeshStats Bore::FittingStats(int fitting) const {
+  return StatsOf(impl_->BuildFittingMesh(fitting));
+}
 TriangleMesh Bore::FittingMesh(int fitting) const { return impl_->BuildFittingMesh(fitting); }
 MeshStats Bore::RouteStats() const { return StatsOf(impl_->route_mesh); }
 const TriangleMesh& Bore::RouteMesh() const { return impl_->route_mesh; }
@@ -601,7 +605,8 @@ bool Bore::SupportedMeshPath(const std::string& path, std::string* allowed) {
 void Bore::Write(const std::string& path) const {
   std::string allowed;
   if (!SupportedMeshPath(path, &allowed))
-    throw std::invalid_argument(path + ": unsupported mesh format (allowed: " + allowed + ")");
+    PC_DEMAND(false,
+              path + ": a supported mesh format (the options check it; allowed: " + allowed + ")");
   // A plain copy without the bool property (not every writer handles it).
   Mesh out;
   {
@@ -627,7 +632,7 @@ void Bore::Write(const std::string& path) const {
 MeshStats Bore::ReadStats(const std::string& path) {
   Mesh m;
   if (!CGAL::IO::read_polygon_mesh(path, m))
-    throw std::runtime_error(path + ": cannot read a mesh");
+    throw InputError(path, {}, "", "cannot read a mesh from the file");
   return StatsOf(m);
 }
 

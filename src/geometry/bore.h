@@ -1,5 +1,5 @@
 // The bore: the pipe's inner wall as triangle meshes (one per fitting and one for the whole
-// route), with an AABB tree for ray, distance and inside queries (MODEL.md §1, §6).
+// route), with an AABB tree for ray, distance and inside queries (docs/model.md §1, §6).
 //
 // CGAL lives only in bore.cpp; this header exposes plain Eigen types. Units: millimetres.
 // Every vertex lies on the true surface and every point of the mesh is within `tolerance_mm` of
@@ -27,10 +27,10 @@ struct MeshOptions {
 struct MeshStats {
   size_t vertices = 0;
   size_t faces = 0;
-  bool closed = false;     ///< no border edges
-  bool manifold = false;   ///< no non-manifold vertices
-  bool outward = false;    ///< faces oriented with normals out of the bore volume
-  double volume_mm3 = 0;   ///< enclosed volume (meaningful when closed)
+  bool closed = false;    ///< no border edges
+  bool manifold = false;  ///< no non-manifold vertices
+  bool outward = false;   ///< faces oriented with normals out of the bore volume
+  double volume_mm3 = 0;  ///< enclosed volume (meaningful when closed)
   double area_mm2 = 0;
   double port_area_mm2 = 0;  ///< area of the planar end faces (ports) of the mesh
 };
@@ -52,7 +52,8 @@ struct TriangleMesh {
 class Bore {
  public:
   /// Meshes every fitting of the route, which must outlive the Bore (it is referred to, not
-  /// copied). Throws std::runtime_error on an internal meshing failure.
+  /// copied). Throws InputError when the mesh would exceed limits::kMaxMeshFaces, and
+  /// InternalError on an internal meshing failure.
   explicit Bore(const network::Route& route, MeshOptions options = {});
   ~Bore();
   Bore(Bore&&) noexcept;

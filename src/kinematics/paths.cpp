@@ -6,6 +6,7 @@
 
 #include "core/errors.h"
 #include "core/text.h"
+#include "core/units.h"
 
 namespace pipeclimb::kinematics {
 
@@ -15,7 +16,7 @@ using network::Vec3;
 std::array<Vec3, 3> ModuleDirections(const network::Frame& f, double mu_deg) {
   std::array<Vec3, 3> u;
   for (int i = 0; i < 3; ++i) {
-    double a = (mu_deg + 120.0 * i) * M_PI / 180.0;
+    double a = units::Rad(mu_deg + 120.0 * i);
     u[i] = std::cos(a) * f.e1 + std::sin(a) * f.e2;
   }
   return u;
@@ -36,10 +37,10 @@ Timeline MakeTimeline(const network::Route& route, const robot::Robot& robot) {
   t.start_s_mm = 0.5 * robot.robot_length_mm;
   t.end_s_mm = route.length() - 0.5 * robot.robot_length_mm;
   const auto& last = route.network().fittings.back();
-  if (last.type == network::FittingType::kCap) {
+  if (last.type() == network::FittingType::kCap) {
     // A capped end: the robot's front stops where the cap's dished head begins.
     const double head = 0.5 * last.pipe.bore_radius_mm();
-    t.end_s_mm = route.fittings().back().s0 + last.length_mm - head - 0.5 * robot.robot_length_mm;
+    t.end_s_mm = route.fittings().back().s0 + last.run_mm() - head - 0.5 * robot.robot_length_mm;
   }
   if (t.end_s_mm < t.start_s_mm)
     throw InputError(route.network().file, {}, "route",
@@ -59,7 +60,7 @@ OrientationPaths ComputePaths(const network::Route& route, const robot::Robot& r
   const auto& segs = route.segments();
   std::array<double, 3> ca, sa;  // module angle in the transported frame
   for (int i = 0; i < 3; ++i) {
-    double a = (mu_deg + 120.0 * i) * M_PI / 180.0;
+    double a = units::Rad(mu_deg + 120.0 * i);
     ca[i] = std::cos(a);
     sa[i] = std::sin(a);
   }

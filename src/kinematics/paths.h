@@ -1,4 +1,4 @@
-// Per-track path lengths and no-slip track speeds (MODEL.md §2-3), for any robot orientation.
+// Per-track path lengths and no-slip track speeds (docs/model.md §2-3), for any robot orientation.
 //
 // Track i's module points along u_i = cos(mu_i) e1 + sin(mu_i) e2 of the parallel-transported
 // frame, mu_A = mu, mu_B = mu + 120°, mu_C = mu + 240°. Its contact point is p(s) + r_w(s) u_i(s)
@@ -13,8 +13,6 @@
 #include "robot/robot.h"
 
 namespace pipeclimb::kinematics {
-
-inline constexpr std::array<char, 3> kTrackIds = {'A', 'B', 'C'};
 
 /// Module directions in world coordinates for roll angle mu (degrees) in frame f.
 std::array<network::Vec3, 3> ModuleDirections(const network::Frame& f, double mu_deg);
@@ -32,7 +30,7 @@ struct FittingPaths {
   std::array<double, 3> cos_theta = {0, 0, 0};  ///< arcs: u_i . n (1 = intrados)
   double t_enter_s = 0;  ///< when the body centre enters (clamped to the traverse)
   double t_leave_s = 0;
-  bool corner = false;  ///< a tee into its branch: a corner no track can follow
+  bool corner = false;    ///< a tee into its branch: a corner no track can follow
   double Spread() const;  ///< largest minus smallest speed ratio
 };
 

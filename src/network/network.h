@@ -1,18 +1,20 @@
-// pipeclimb-network/1 files: JSON -> a validated Network (SPEC.md §1).
+// A validated network (docs/formats.md, "Network files"): the start pose and the fittings of the
+// route, each a type of its own, with every dimension resolved from ASME B36.10M/B16.9 or given.
 //
-// Units: millimetres and degrees, as in the file; directions are unit vectors in the network
-// frame (+z up). Every field is type- and range-checked here; the rest of the code sees valid data.
+// Units: millimetres and degrees, as in the file; directions are vectors in the network frame
+// (+z up), as written (only their part across the pipe counts). The rest of the code only sees
+// valid networks: spec.h says how one is built and checked.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include "core/errors.h"
-#include "network/json_doc.h"
-#include "standards/standards.h"
 
 namespace pipeclimb::network {
 
@@ -33,48 +35,81 @@ struct Pipe {
   std::string Describe() const;
 };
 
+/// In the order of the Fitting::Kind alternatives.
 enum class FittingType { kPipe, kElbow, kBend, kReducer, kTee, kCap };
 std::string_view ToString(FittingType t);
 
 /// A dimension a fitting was built with and where it came from.
 struct DimensionUsed {
-  std::string name;    ///< "R", "A", "H", "C", "M", "E", "length"
+  std::string name;  ///< "R", "A", "H", "C", "M", "E", "length"
   double mm = 0;
   std::string source;  ///< "B16.9 elbow90_lr A" or "file"
   std::string status;  ///< table status ("agree", "conflict", ...) or "given"
   std::string note;
 };
 
-/// One validated fitting of the route.
-struct Fitting {
-  int index = 0;
-  FittingType type = FittingType::kPipe;
-  SourceLoc loc;
-  Pipe pipe;      ///< bore at its inlet
-  Pipe pipe_out;  ///< bore at its outlet (differs only for a reducer)
-  double length_mm = 0;  ///< pipe: length; reducer: H; tee: C (centre to run end); cap: E
-  // elbow / bend
+/// What elbows and bends share: a circular arc turning towards `toward`.
+struct Arc {
   double angle_deg = 0;
   double radius_mm = 0;
   Vec3 toward = Vec3::Zero();
   SourceLoc toward_loc;
-  std::string radius_kind;  ///< "long", "short", "radius_mm", "radius_d"
-  // reducer
+};
+
+struct PipeFitting {
+  double length_mm = 0;
+};
+struct Elbow : Arc {
+  enum class Radius { kLong, kShort, kGiven };
+  Radius radius = Radius::kLong;  ///< B16.9 long or short radius, or radius_mm given
+};
+struct Bend : Arc {
+  std::optional<double> radius_d;  ///< the multiple of the nominal diameter, when given so
+};
+struct Reducer {
+  double length_mm = 0;  ///< H
   bool eccentric = false;
-  Vec3 flat = Vec3::Zero();
+  Vec3 flat = Vec3::Zero();  ///< eccentric: the side kept in line
   SourceLoc flat_loc;
   /// How far the centre line shifts (towards `flat` when the bore gets smaller); unset: the
   /// difference of the bore radii. PCF imports set it from the file's end points.
   std::optional<double> offset_mm;
-  // tee
+};
+struct Tee {
+  double center_to_end_mm = 0;  ///< C
+  double outlet_mm = 0;         ///< M: centre to branch end
   Vec3 branch_toward = Vec3::Zero();
   SourceLoc branch_loc;
   Pipe branch;
-  bool follow_branch = false;
-  double outlet_mm = 0;  ///< M: centre to branch end
+  bool follow_branch = false;  ///< the route turns into the branch
+};
+struct Cap {
+  double length_mm = 0;  ///< E
+};
+
+/// One validated fitting of the route.
+struct Fitting {
+  using Kind = std::variant<PipeFitting, Elbow, Bend, Reducer, Tee, Cap>;
+  int index = 0;  ///< route[index]
+  SourceLoc loc;
+  Pipe pipe;      ///< bore at its inlet
+  Pipe pipe_out;  ///< bore at its outlet (differs for a reducer and a tee into its branch)
   std::vector<DimensionUsed> dims;
-  std::string source;  ///< optional free text: where the fitting came from (e.g. "PCF line 259: BEND")
-  /// Short description for tables: "90° LR elbow", "pipe", "concentric reducer 10 -> 8", ...
+  std::string source;  ///< optional free text: where it came from ("PCF line 259: BEND")
+  Kind kind;
+
+  FittingType type() const { return static_cast<FittingType>(kind.index()); }
+  template <class T>
+  const T* get() const {
+    return std::get_if<T>(&kind);
+  }
+  /// The arc of an elbow or bend, else null.
+  const Arc* arc() const;
+  /// A tee followed into its branch (a corner no passive robot takes).
+  bool IntoBranch() const;
+  /// Its length along the run: a pipe's length, a reducer's H, a tee's C, a cap's E; 0 for arcs.
+  double run_mm() const;
+  /// Short description for tables: "90° LR elbow", "pipe", "concentric reducer to NPS 8", ...
   std::string Describe() const;
 };
 
@@ -92,19 +127,12 @@ struct Network {
   std::vector<Warning> warnings;
 };
 
-/// Validates a parsed document. Throws InputError (file, line, column, field, value, allowed).
-Network ReadNetwork(const JsonDoc& doc);
-/// Loads and validates a network file: pipeclimb-network/1 JSON, or a PCF file (detected by its
-/// content) imported with the default PcfOptions.
-Network LoadNetwork(const std::string& path);
-
-/// Limits for "absurd" input (documented in the README).
+/// Limits for "absurd" input (docs/formats.md).
 inline constexpr double kMaxLengthMm = 1.0e6;     ///< one fitting at most 1 km
 inline constexpr double kMaxDiameterMm = 5000.0;  ///< bores up to 5 m
-inline constexpr double kMaxCoordinateMm = 1.0e8;  ///< every point of the route
 inline constexpr double kMinLengthMm = 0.01;      ///< a fitting's length, at least 10 µm
 inline constexpr double kMinDiameterMm = 1.0;     ///< bores and outside diameters
 inline constexpr double kMinWallMm = 0.01;
-inline constexpr double kMinBendDeg = 0.01;       ///< a bend turns at least this much
+inline constexpr double kMinBendDeg = 0.01;  ///< a bend turns at least this much
 
 }  // namespace pipeclimb::network

@@ -6,24 +6,16 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "core/format.h"
+#include "core/limits.h"
+#include "core/units.h"
+
 namespace pipeclimb::network {
 namespace {
 
-std::string Fmt(double v, int prec = 6) {
-  std::ostringstream os;
-  os.precision(prec);
-  os << v;
-  return os.str();
-}
-std::string FmtFixed(double v) {
-  std::ostringstream os;
-  os << std::fixed;
-  os.precision(1);
-  os << (std::abs(v) < 0.05 ? 0.0 : v);
-  return os.str();
-}
+std::string FmtFixed(double v) { return format::Fixed(v, 1); }
 std::string FmtVec(const Vec3& v) {
-  auto r = [](double x) { return Fmt(std::abs(x) < 5e-7 ? 0.0 : x, 6); };
+  auto r = [](double x) { return format::Sig(std::abs(x) < 5e-7 ? 0.0 : x, 6); };
   return "[" + r(v.x()) + ", " + r(v.y()) + ", " + r(v.z()) + "]";
 }
 
@@ -109,19 +101,20 @@ std::vector<DiskSample> SampleDisks(const Route& route) {
       Pose pose = SegmentPose(seg, u);
       double w = seg.length > 0 ? u / seg.length : 0;
       double ro = (1 - w) * f.pipe.outer_radius_mm() + w * f.pipe_out.outer_radius_mm();
-      if (f.type == FittingType::kTee) ro = f.pipe.outer_radius_mm();
+      if (f.type() == FittingType::kTee) ro = f.pipe.outer_radius_mm();
       out.push_back({pose.p, pose.f.t, ro, pose.bore_radius, seg.fitting, seg.s0 + u});
     }
   }
   for (const auto& g : route.fittings()) {
     const Fitting& f = net.fittings[g.index];
-    if (f.type != FittingType::kTee || f.follow_branch) continue;
+    const Tee* tee = f.get<Tee>();
+    if (!tee || tee->follow_branch) continue;
     double d0 = f.pipe.outer_radius_mm();
-    int n = std::max(1, static_cast<int>(std::ceil((f.outlet_mm - d0) / step)));
+    int n = std::max(1, static_cast<int>(std::ceil((tee->outlet_mm - d0) / step)));
     for (int i = 0; i <= n; ++i) {
-      double d = d0 + (f.outlet_mm - d0) * i / n;
-      out.push_back({g.tee_center + d * g.branch_dir, g.branch_dir, f.branch.outer_radius_mm(),
-                     f.branch.bore_radius_mm(), g.index, g.s0 + f.length_mm});
+      double d = d0 + (tee->outlet_mm - d0) * i / n;
+      out.push_back({g.tee_center + d * g.branch_dir, g.branch_dir, tee->branch.outer_radius_mm(),
+                     tee->branch.bore_radius_mm(), g.index, g.s0 + tee->center_to_end_mm});
     }
   }
   return out;
@@ -181,20 +174,21 @@ void Route::Build() {
     g.s0 = s;
     g.first_segment = static_cast<int>(segments_.size());
     const double r_in = f.pipe.bore_radius_mm(), r_out = f.pipe_out.bore_radius_mm();
-    switch (f.type) {
+    switch (f.type()) {
       case FittingType::kPipe:
       case FittingType::kCap:
-        add_line(f.index, f.length_mm, r_in, r_in);
+        add_line(f.index, f.run_mm(), r_in, r_in);
         break;
       case FittingType::kElbow:
       case FittingType::kBend: {
-        Vec3 n = Perpendicular(net_, f, f.toward, F.t, f.toward_loc, "toward");
+        const Arc& arc = *f.arc();
+        Vec3 n = Perpendicular(net_, f, arc.toward, F.t, arc.toward_loc, "toward");
         Segment seg;
         seg.kind = Segment::Kind::kArc;
         seg.fitting = f.index;
         seg.s0 = s;
-        seg.radius = f.radius_mm;
-        seg.angle_rad = f.angle_deg * M_PI / 180.0;
+        seg.radius = arc.radius_mm;
+        seg.angle_rad = units::Rad(arc.angle_deg);
         seg.length = seg.radius * seg.angle_rad;
         seg.p0 = p;
         seg.f0 = F;
@@ -210,30 +204,33 @@ void Route::Build() {
         break;
       }
       case FittingType::kReducer: {
-        if (!f.eccentric) {
-          add_line(f.index, f.length_mm, r_in, r_out);
+        const Reducer& rd = *f.get<Reducer>();
+        if (!rd.eccentric) {
+          add_line(f.index, rd.length_mm, r_in, r_out);
           break;
         }
         // The flat side stays in line: circle centres move by (r_in - r_out) towards `flat`.
-        Vec3 flat = Perpendicular(net_, f, f.flat, F.t, f.flat_loc, "flat");
+        Vec3 flat = Perpendicular(net_, f, rd.flat, F.t, rd.flat_loc, "flat");
         const double shift =
-            f.offset_mm ? (r_in >= r_out ? *f.offset_mm : -*f.offset_mm) : r_in - r_out;
-        Vec3 chord = f.length_mm * F.t + shift * flat;
+            rd.offset_mm ? (r_in >= r_out ? *rd.offset_mm : -*rd.offset_mm) : r_in - r_out;
+        Vec3 chord = rd.length_mm * F.t + shift * flat;
         const Vec3 dir = chord.normalized();
         add_line(f.index, chord.norm(), r_in, r_out, &dir);
         break;
       }
       case FittingType::kTee: {
-        Vec3 b = Perpendicular(net_, f, f.branch_toward, F.t, f.branch_loc, "branch_toward");
-        g.tee_center = p + f.length_mm * F.t;
+        const Tee& tee = *f.get<Tee>();
+        Vec3 b = Perpendicular(net_, f, tee.branch_toward, F.t, tee.branch_loc, "branch_toward");
+        g.tee_center = p + tee.center_to_end_mm * F.t;
         g.branch_dir = b;
         g.run_dir = F.t;
-        if (!f.follow_branch) {
-          add_line(f.index, 2 * f.length_mm, r_in, r_in);
+        if (!tee.follow_branch) {
+          add_line(f.index, 2 * tee.center_to_end_mm, r_in, r_in);
         } else {
-          add_line(f.index, f.length_mm, r_in, r_in);
+          add_line(f.index, tee.center_to_end_mm, r_in, r_in);
           F = Rotate(MinimalRotation(F.t, b), F);
-          add_line(f.index, f.outlet_mm, f.branch.bore_radius_mm(), f.branch.bore_radius_mm());
+          add_line(f.index, tee.outlet_mm, tee.branch.bore_radius_mm(),
+                   tee.branch.bore_radius_mm());
         }
         break;
       }
@@ -241,24 +238,27 @@ void Route::Build() {
     g.segment_count = static_cast<int>(segments_.size()) - g.first_segment;
     g.s1 = s;
     // Every point of the route within the coordinate limit, not only the start.
-    for (const Vec3& q : {p, Vec3(g.tee_center + f.outlet_mm * g.branch_dir)})
-      if (q.cwiseAbs().maxCoeff() > kMaxCoordinateMm)
+    const double outlet = f.get<Tee>() ? f.get<Tee>()->outlet_mm : 0.0;
+    for (const Vec3& q : {p, Vec3(g.tee_center + outlet * g.branch_dir)})
+      if (q.cwiseAbs().maxCoeff() > limits::kMaxCoordinateMm)
         throw InputError(net_.file, f.loc, "route[" + std::to_string(f.index) + "]",
-                         "reaches " + FmtVec(q) + " mm, beyond the allowed range [-1e8, 1e8] mm "
-                         "of every co-ordinate");
+                         "reaches " + FmtVec(q) +
+                             " mm, beyond the allowed range [-1e8, 1e8] mm "
+                             "of every co-ordinate");
     fittings_.push_back(g);
     joints_.push_back({s, p, F, r_out});
   }
   length_ = s;
 
-  // Roll reference (MODEL.md §2): mu = 0 puts module A on the intrados of the first bend.
+  // Roll reference (docs/model.md §2): mu = 0 puts module A on the intrados of the first bend.
   Vec3 ref_local;  // (e1, e2) coordinates of the reference at the segment where it is defined
   auto first_arc = std::find_if(segments_.begin(), segments_.end(),
                                 [](const Segment& sg) { return sg.kind == Segment::Kind::kArc; });
   if (first_arc != segments_.end()) {
-    ref_local = {0, first_arc->normal0.dot(first_arc->f0.e1), first_arc->normal0.dot(first_arc->f0.e2)};
-    mu_reference_ = "inward normal of the first bend (route[" +
-                    std::to_string(first_arc->fitting) + "]), carried back to the start";
+    ref_local = {0, first_arc->normal0.dot(first_arc->f0.e1),
+                 first_arc->normal0.dot(first_arc->f0.e2)};
+    mu_reference_ = "inward normal of the first bend (route[" + std::to_string(first_arc->fitting) +
+                    "]), carried back to the start";
   } else {
     Vec3 up;
     if (net_.start_up) {
@@ -327,7 +327,8 @@ void Route::CheckSelfIntersection() const {
     }
   };
   auto key_of = [&](const Vec3& p) {
-    return Key{static_cast<long>(std::floor(p.x() / cell)), static_cast<long>(std::floor(p.y() / cell)),
+    return Key{static_cast<long>(std::floor(p.x() / cell)),
+               static_cast<long>(std::floor(p.y() / cell)),
                static_cast<long>(std::floor(p.z() / cell))};
   };
   std::unordered_map<Key, std::vector<int>, KeyHash> grid;
@@ -349,14 +350,14 @@ void Route::CheckSelfIntersection() const {
             if (!DisksIntersect(a.p, a.n, a.r_outer - 1e-6, b.p, b.n, b.r_outer - 1e-6)) continue;
             const Fitting& fa = net_.fittings[std::max(a.fitting, b.fitting)];
             const Fitting& fb = net_.fittings[std::min(a.fitting, b.fitting)];
-            throw InputError(
-                net_.file, fa.loc, "route[" + std::to_string(fa.index) + "]",
-                "the route runs into itself: this " + std::string(ToString(fa.type)) +
-                    " overlaps route[" + std::to_string(fb.index) + "] (" +
-                    std::string(ToString(fb.type)) + ") near " + FmtVec(0.5 * (a.p + b.p)) +
-                    " mm (pipe axes " + FmtFixed((a.p - b.p).norm()) +
-                    " mm apart there, outside radii " + FmtFixed(a.r_outer) + " + " +
-                    FmtFixed(b.r_outer) + " mm)");
+            throw InputError(net_.file, fa.loc, "route[" + std::to_string(fa.index) + "]",
+                             "the route runs into itself: this " +
+                                 std::string(ToString(fa.type())) + " overlaps route[" +
+                                 std::to_string(fb.index) + "] (" +
+                                 std::string(ToString(fb.type())) + ") near " +
+                                 FmtVec(0.5 * (a.p + b.p)) + " mm (pipe axes " +
+                                 FmtFixed((a.p - b.p).norm()) + " mm apart there, outside radii " +
+                                 FmtFixed(a.r_outer) + " + " + FmtFixed(b.r_outer) + " mm)");
           }
         }
     grid[k].push_back(i);

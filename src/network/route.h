@@ -1,5 +1,5 @@
 // The route: the network's centreline as straight lines and circular arcs, with frames
-// parallel-transported along it (MODEL.md §1-2). Units: millimetres, radians inside.
+// parallel-transported along it (docs/model.md §1-2). Units: millimetres, radians inside.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,9 +28,9 @@ struct Segment {
   double s0 = 0;      ///< arc length at its start
   double length = 0;  ///< > 0
   Vec3 p0 = Vec3::Zero();
-  Frame f0;           ///< frame at its start
+  Frame f0;                  ///< frame at its start
   Vec3 dir = Vec3::UnitZ();  ///< lines: unit direction of the centre line
-  double r0 = 0, r1 = 0;  ///< bore radius at start and end (linear in between)
+  double r0 = 0, r1 = 0;     ///< bore radius at start and end (linear in between)
   // arcs
   Vec3 center = Vec3::Zero();
   double radius = 0;
@@ -63,8 +63,8 @@ struct Pose {
   double s = 0;
   Vec3 p = Vec3::Zero();
   Frame f;
-  double curvature = 0;         ///< 1/R in arcs, 0 in lines (1/mm)
-  Vec3 normal = Vec3::Zero();   ///< inward normal in arcs, zero in lines
+  double curvature = 0;        ///< 1/R in arcs, 0 in lines (1/mm)
+  Vec3 normal = Vec3::Zero();  ///< inward normal in arcs, zero in lines
   double bore_radius = 0;
   int fitting = 0;
   int segment = 0;

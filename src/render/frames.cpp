@@ -5,9 +5,9 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
-#include <mutex>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <opencv2/freetype.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -15,13 +15,13 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/envelope.h"
-#include "dynamics/simulate.h"
+#include "core/errors.h"
+#include "core/format.h"
+#include "core/units.h"
 #include "kinematics/paths.h"
 #include "render/chart.h"
-#include "render/render.h"
-#include "core/errors.h"
 #include "render/png_write.h"
+#include "render/render.h"
 
 namespace pipeclimb::render {
 namespace {
@@ -45,7 +45,8 @@ void AddBox(Mesh3& m, const Vec3& c, const Vec3& ax, const Vec3& ay, const Vec3&
   int base = static_cast<int>(m.v.size());
   for (int i = 0; i < 8; ++i)
     m.v.push_back(c + ((i & 1) ? ax : -ax) + ((i & 2) ? ay : -ay) + ((i & 4) ? az : -az));
-  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                       {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : q) {
     m.f.push_back({base + f[0], base + f[1], base + f[2]});
     m.f.push_back({base + f[0], base + f[2], base + f[3]});
@@ -73,7 +74,7 @@ class Gl {
     const double dist = (cam.eye - cam.target).norm();
     near_ = std::max(1.0, 0.02 * dist);
     far_ = 50 * dist + 1e4;
-    const double top = near_ * std::tan(0.5 * cam.fov_deg * M_PI / 180), right = top * w_ / h_;
+    const double top = near_ * std::tan(units::Rad(0.5 * cam.fov_deg)), right = top * w_ / h_;
     glFrustum(-right, right, -top, top, near_, far_);
     proj_ << near_ / right, 0, 0, 0, 0, near_ / top, 0, 0, 0, 0, -(far_ + near_) / (far_ - near_),
         -2 * far_ * near_ / (far_ - near_), 0, 0, -1, 0;
@@ -139,7 +140,8 @@ class Gl {
   cv::Point Project(const Vec3& p) const {
     Eigen::Vector4d c = proj_ * view_ * Eigen::Vector4d(p.x(), p.y(), p.z(), 1);
     if (c.w() <= 0) return {-1, -1};
-    return {static_cast<int>((c.x() / c.w() * 0.5 + 0.5) * w_), static_cast<int>((0.5 - c.y() / c.w() * 0.5) * h_)};
+    return {static_cast<int>((c.x() / c.w() * 0.5 + 0.5) * w_),
+            static_cast<int>((0.5 - c.y() / c.w() * 0.5) * h_)};
   }
 
  private:
@@ -164,7 +166,7 @@ Mesh3 BoreMesh(const geometry::Bore& bore, bool cutaway) {
 // The robot at a pose: chassis nonagon prism, three modules in their track colours placed by the
 // suspension model.
 std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& robot,
-                               const analysis::PoseState& st, double mu) {
+                               const mechanics::PoseState& st, double mu) {
   std::vector<Mesh3> out;
   network::Pose pose = route.At(st.s);
   const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
@@ -174,7 +176,7 @@ std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& 
   const int n = robot.chassis_sides;
   const double R = robot.chassis_circumradius_mm, L = 0.5 * robot.chassis_length_mm;
   for (int k = 0; k < n; ++k) {
-    double a = (mu + 60 + 360.0 * k / n) * M_PI / 180;
+    double a = units::Rad(mu + 60 + 360.0 * k / n);
     Vec3 r = R * (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2);
     chassis.v.push_back(c - L * t + r);
     chassis.v.push_back(c + L * t + r);
@@ -212,7 +214,8 @@ std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& 
     Vec3 along = 0.5 * (p_front - p_rear);
     AddBox(mod, mid, along, width * side, 0.5 * depth * u[i]);
     // The link to the chassis.
-    AddBox(mod, c + 0.5 * (R + rho(0) - depth) * u[i], 8 * t, 8 * side, 0.5 * (rho(0) - depth - R) * u[i]);
+    AddBox(mod, c + 0.5 * (R + rho(0) - depth) * u[i], 8 * t, 8 * side,
+           0.5 * (rho(0) - depth - R) * u[i]);
     out.push_back(mod);
   }
   return out;
@@ -233,7 +236,9 @@ std::string Num(int i) {
   return os.str();
 }
 
-void WritePng(const cv::Mat& img, const std::filesystem::path& path) { WritePngFile(img, path.string()); }
+void WritePng(const cv::Mat& img, const std::filesystem::path& path) {
+  WritePngFile(img, path.string());
+}
 
 }  // namespace
 
@@ -244,16 +249,20 @@ cv::Vec3f Hsv(int r, int g, int b) {
   float mx = std::max({R, G, B}), mn = std::min({R, G, B}), d = mx - mn;
   float h = 0;
   if (d > 1e-6f) {
-    if (mx == R) h = 60 * std::fmod((G - B) / d, 6.f);
-    else if (mx == G) h = 60 * ((B - R) / d + 2);
-    else h = 60 * ((R - G) / d + 4);
+    if (mx == R)
+      h = 60 * std::fmod((G - B) / d, 6.f);
+    else if (mx == G)
+      h = 60 * ((B - R) / d + 2);
+    else
+      h = 60 * ((R - G) / d + 4);
   }
   if (h < 0) h += 360;
   return {h, mx > 0 ? d / mx : 0, mx};
 }
 }  // namespace
 
-ImageStats ReadImageStats(const std::string& path, const std::vector<std::array<uint8_t, 3>>& colors, int tol) {
+ImageStats ReadImageStats(const std::string& path,
+                          const std::vector<std::array<uint8_t, 3>>& colors, int tol) {
   cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
   if (img.empty()) throw std::runtime_error("cannot read the image " + path);
   ImageStats st;
@@ -293,233 +302,114 @@ VideoInfo ReadVideoInfo(const std::string& path) {
   return v;
 }
 
-RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& robot,
-                            const analysis::WallModel& wall, const geometry::Bore& bore,
-                            const RenderOptions& opt) {
+RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
   namespace fs = std::filesystem;
   RenderOutputs out;
   const fs::path dir(opt.out_dir);
   fs::create_directory(dir);
-  analysis::PoseSolver solver(route, robot, wall);
-  kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  const network::Route& route = *sc.route;
+  const robot::Robot& robot = *sc.robot;
+  const geometry::Bore& bore = *sc.bore;
+  const kinematics::Timeline& tl = sc.timeline;
   cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
   ft->loadFontData("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", 0);
   const Mesh3 cut = BoreMesh(bore, true), solid = BoreMesh(bore, false);
   {
-  // One OSMesa context at a time in the process (reports render networks from several threads).
-  static std::mutex gl_mutex;
-  std::lock_guard<std::mutex> gl_lock(gl_mutex);
-  Gl gl(opt.width, opt.height);
+    // One OSMesa context at a time in the process (reports render networks from several threads).
+    static std::mutex gl_mutex;
+    std::lock_guard<std::mutex> gl_lock(gl_mutex);
+    Gl gl(opt.width, opt.height);
 
-  if (opt.overview) {
-    auto [lo, hi] = route.Bounds();
-    Vec3 center = 0.5 * (lo + hi);
-    double radius = 0.5 * (hi - lo).norm();
-    Camera cam{center + Vec3(1.0, -1.6, 0.9).normalized() * (radius / std::tan(20 * M_PI / 180) * 1.05), center, Vec3::UnitZ(), 40};
-    std::vector<Mesh3> scene = {solid};
-    analysis::PoseState start = solver.Solve(tl.start_s_mm, opt.mu_deg);
-    for (auto& m : RobotMeshes(route, robot, start, opt.mu_deg)) scene.push_back(m);
-    cv::Mat img = gl.Render(scene, cam);
-    for (const auto& g : route.fittings()) {
-      network::Pose mid = route.At(0.5 * (g.s0 + g.s1));
-      cv::Point p = gl.Project(mid.p);
-      if (p.x < 0 || p.y < 0 || p.x >= opt.width || p.y >= opt.height) continue;
-      std::string label = std::to_string(g.index) + " " + route.network().fittings[g.index].Describe();
-      int base = 0;
-      cv::Size sz = ft->getTextSize(label, 16, -1, &base);
-      cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4}, cv::Scalar(255, 255, 255), cv::FILLED);
-      cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4}, cv::Scalar(120, 120, 120), 1);
-      cv::circle(img, p, 4, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
-      ft->putText(img, label, {p.x + 9, p.y}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
-    }
-    ft->putText(img, route.network().name, {20, 36}, 24, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
-    WritePng(img, dir / "overview.png");
-    out.files.push_back("overview.png");
-  }
-
-  if (opt.frame_images || opt.video) {
-    fs::create_directory(dir / "frames");
-    cv::VideoWriter video;
-    const fs::path vid = dir / "traverse.webm";
-    if (opt.video) {
-      video.open(vid.string(), cv::VideoWriter::fourcc('V', 'P', '8', '0'), 8, cv::Size(opt.width, opt.height));
-      if (!video.isOpened()) throw std::runtime_error("cannot open a VP8 WebM writer for " + vid.string());
-    }
-    double g1 = 0, g2 = 0, total = 0;
-    for (int k = 0; k < opt.frames; ++k) {
-      double s = tl.start_s_mm + (tl.end_s_mm - tl.start_s_mm) * k / std::max(1, opt.frames - 1);
-      analysis::PoseState st = solver.Solve(s, opt.mu_deg, g1, g2);
-      if (st.balanced) g1 = st.delta_e1, g2 = st.delta_e2;
-      network::Pose pose = route.At(s);
-      const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
-      Camera cam{c + 750 * ViewDirection(pose.f.t), c, Vec3::UnitZ(), 40};
-      if (std::abs(ViewDirection(pose.f.t).dot(Vec3::UnitZ())) > 0.95) cam.up = Vec3::UnitX();
-      std::vector<Mesh3> scene = {cut};
-      for (auto& m : RobotMeshes(route, robot, st, opt.mu_deg)) scene.push_back(m);
-      auto t0 = std::chrono::steady_clock::now();
+    if (opt.overview) {
+      auto [lo, hi] = route.Bounds();
+      Vec3 center = 0.5 * (lo + hi);
+      double radius = 0.5 * (hi - lo).norm();
+      Camera cam{
+          center + Vec3(1.0, -1.6, 0.9).normalized() * (radius / std::tan(units::Rad(20)) * 1.05),
+          center, Vec3::UnitZ(), 40};
+      std::vector<Mesh3> scene = {solid};
+      for (auto& m : RobotMeshes(route, robot, sc.start, opt.mu_deg)) scene.push_back(m);
       cv::Mat img = gl.Render(scene, cam);
-      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::ostringstream cap;
-      cap.setf(std::ios::fixed);
-      cap.precision(1);
-      cap << "t = " << (s - tl.start_s_mm) / tl.body_speed_mm_s << " s   s = " << s << " mm   route[" << st.fitting
-          << "] " << route.network().fittings[st.fitting].Describe() << "   mu = " << opt.mu_deg << " deg";
-      cv::rectangle(img, {0, opt.height - 40}, {opt.width, opt.height}, cv::Scalar(255, 255, 255), cv::FILLED);
-      ft->putText(img, cap.str(), {16, opt.height - 12}, std::clamp(opt.width / 64, 10, 22), cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
-      const char* names[3] = {"A", "B", "C"};
-      for (int i = 0; i < 3; ++i) {
-        auto rgb = TrackColor(i);
-        cv::rectangle(img, {16 + 110 * i, 16}, {40 + 110 * i, 40}, cv::Scalar(rgb[2], rgb[1], rgb[0]), cv::FILLED);
-        ft->putText(img, std::string("track ") + names[i], {46 + 110 * i, 35}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+      for (const auto& g : route.fittings()) {
+        network::Pose mid = route.At(0.5 * (g.s0 + g.s1));
+        cv::Point p = gl.Project(mid.p);
+        if (p.x < 0 || p.y < 0 || p.x >= opt.width || p.y >= opt.height) continue;
+        std::string label =
+            std::to_string(g.index) + " " + route.network().fittings[g.index].Describe();
+        int base = 0;
+        cv::Size sz = ft->getTextSize(label, 16, -1, &base);
+        cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4},
+                      cv::Scalar(255, 255, 255), cv::FILLED);
+        cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4},
+                      cv::Scalar(120, 120, 120), 1);
+        cv::circle(img, p, 4, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
+        ft->putText(img, label, {p.x + 9, p.y}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
       }
-      if (opt.frame_images) {
-        WritePng(img, dir / "frames" / ("frame_" + Num(k) + ".png"));
-        out.files.push_back("frames/frame_" + Num(k) + ".png");
+      ft->putText(img, route.network().name, {20, 36}, 24, cv::Scalar(0, 0, 0), -1, cv::LINE_AA,
+                  true);
+      WritePng(img, dir / "overview.png");
+      out.files.push_back("overview.png");
+    }
+
+    if (opt.frame_images || opt.video) {
+      fs::create_directory(dir / "frames");
+      cv::VideoWriter video;
+      const fs::path vid = dir / "traverse.webm";
+      if (opt.video) {
+        video.open(vid.string(), cv::VideoWriter::fourcc('V', 'P', '8', '0'), 8,
+                   cv::Size(opt.width, opt.height));
+        if (!video.isOpened())
+          throw OutputError("cannot open a VP8 WebM writer for " + vid.string());
       }
-      if (opt.video) video.write(img);
+      PC_DEMAND(static_cast<int>(sc.frames.size()) == opt.frames, "a pose for every frame");
+      double total = 0;
+      for (int k = 0; k < opt.frames; ++k) {
+        const mechanics::PoseState& st = sc.frames[k];
+        const double s = st.s;
+        network::Pose pose = route.At(s);
+        const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
+        Camera cam{c + 750 * ViewDirection(pose.f.t), c, Vec3::UnitZ(), 40};
+        if (std::abs(ViewDirection(pose.f.t).dot(Vec3::UnitZ())) > 0.95) cam.up = Vec3::UnitX();
+        std::vector<Mesh3> scene = {cut};
+        for (auto& m : RobotMeshes(route, robot, st, opt.mu_deg)) scene.push_back(m);
+        auto t0 = std::chrono::steady_clock::now();
+        cv::Mat img = gl.Render(scene, cam);
+        total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::string caption =
+            "t = " + format::Fixed((s - tl.start_s_mm) / tl.body_speed_mm_s, 1) +
+            " s   s = " + format::Fixed(s, 1) + " mm   route[" + std::to_string(st.fitting) + "] " +
+            route.network().fittings[st.fitting].Describe() +
+            "   mu = " + format::Fixed(opt.mu_deg, 1) + " deg";
+        cv::rectangle(img, {0, opt.height - 40}, {opt.width, opt.height}, cv::Scalar(255, 255, 255),
+                      cv::FILLED);
+        ft->putText(img, caption, {16, opt.height - 12}, std::clamp(opt.width / 64, 10, 22),
+                    cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+        const char* names[3] = {"A", "B", "C"};
+        for (int i = 0; i < 3; ++i) {
+          auto rgb = TrackColor(i);
+          cv::rectangle(img, {16 + 110 * i, 16}, {40 + 110 * i, 40},
+                        cv::Scalar(rgb[2], rgb[1], rgb[0]), cv::FILLED);
+          ft->putText(img, std::string("track ") + names[i], {46 + 110 * i, 35}, 16,
+                      cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+        }
+        if (opt.frame_images) {
+          WritePng(img, dir / "frames" / ("frame_" + Num(k) + ".png"));
+          out.files.push_back("frames/frame_" + Num(k) + ".png");
+        }
+        if (opt.video) video.write(img);
+      }
+      out.frame_seconds = total / std::max(1, opt.frames);
+      if (opt.video) {
+        video.release();
+        std::error_code ec;
+        if (fs::file_size(vid, ec) == 0 || ec) throw OutputError("cannot write " + vid.string());
+        out.files.push_back("traverse.webm");
+      }
     }
-    out.frame_seconds = total / std::max(1, opt.frames);
-    if (opt.video) {
-      video.release();
-      std::error_code ec;
-      if (fs::file_size(vid, ec) == 0 || ec) throw OutputError("cannot write " + vid.string());
-      out.files.push_back("traverse.webm");
-    }
-  }
 
   }  // OSMesa done
 
-  if (opt.charts) {
-    fs::create_directory(dir / "charts");
-    std::vector<Band> bands;
-    for (const auto& g : route.fittings())
-      bands.push_back({g.s0, g.s1, std::to_string(g.index) + " " + std::string(network::ToString(route.network().fittings[g.index].type))});
-    // Compression envelopes along s.
-    auto stations = analysis::Stations(route, robot, 5);
-    analysis::OrientationEnvelope env = analysis::ComputeEnvelope(solver, stations, opt.mu_deg);
-    ChartSpec comp;
-    comp.title = "Module compression along the route, mu = " + std::to_string(static_cast<int>(opt.mu_deg)) + " deg";
-    comp.x_label = "body centre s (mm)";
-    comp.y_label = "compression (mm)";
-    comp.bands = bands;
-    for (int i = 0; i < 3; ++i) {
-      Series sr;
-      sr.name = std::string("module ") + static_cast<char>('A' + i) + " (front/rear band)";
-      sr.rgb = TrackColor(i);
-      for (const auto& p : env.poses) {
-        sr.x.push_back(p.s);
-        sr.y.push_back(p.modules[i].MaxCompression());
-        sr.y_low.push_back(std::min(p.modules[i].c_front, p.modules[i].c_rear));
-      }
-      comp.series.push_back(sr);
-    }
-    std::vector<std::pair<std::string, ChartSpec>> charts;
-    charts.push_back({"compression", comp});
-    // Track speeds and slip vs time for every drive layout (Fig. 10 for any route).
-    std::vector<Band> tbands;
-    for (const auto& g : route.fittings()) {
-      double a = std::clamp((g.s0 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
-      double b = std::clamp((g.s1 - tl.start_s_mm) / tl.body_speed_mm_s, 0.0, tl.traverse_time_s);
-      tbands.push_back({a, b, std::to_string(g.index)});
-    }
-    const std::string mu_txt = std::to_string(static_cast<int>(std::lround(opt.mu_deg)));
-    for (auto layout : {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked, dynamics::Layout::kScheduled}) {
-      dynamics::SimOptions so;
-      so.layout = layout;
-      out.simulations.push_back(dynamics::Simulate(route, robot, wall, opt.mu_deg, so));
-      const dynamics::SimResult& sim = out.simulations.back();
-      const std::string name(dynamics::ToString(layout));
-      ChartSpec speeds;
-      speeds.title = "Track speeds, " + name + (layout == dynamics::Layout::kScheduled ? " (for mu 0)" : "") + ", mu = " + mu_txt + " deg";
-      speeds.x_label = "time (s)";
-      speeds.y_label = "track speed (mm/s)";
-      speeds.bands = tbands;
-      ChartSpec slip = speeds;
-      slip.title = "Slip (track minus ground speed), " + name + ", mu = " + mu_txt + " deg";
-      slip.y_label = "slip (mm/s)";
-      for (int i = 0; i < 3; ++i) {
-        Series a, b;
-        a.name = b.name = std::string("track ") + static_cast<char>('A' + i);
-        a.rgb = b.rgb = TrackColor(i);
-        for (const auto& smp : sim.series) {
-          a.x.push_back(smp.t_s);
-          a.y.push_back(smp.u_mm_s[i]);
-          b.x.push_back(smp.t_s);
-          b.y.push_back(smp.slip_mm_s[i]);
-        }
-        speeds.series.push_back(a);
-        slip.series.push_back(b);
-      }
-      charts.push_back({"track_speeds_" + name, speeds});
-      charts.push_back({"slip_" + name, slip});
-    }
-    // Verdict margins along the route (mm), the least over the modules at each station.
-    ChartSpec margins;
-    margins.title = "Clearance margins along the route, mu = " + mu_txt + " deg (below 0 fails)";
-    margins.x_label = "body centre s (mm)";
-    margins.y_label = "margin (mm)";
-    margins.bands = bands;
-    {
-      Series fit, stroke, chassis;
-      fit.name = "fit (bore within reach)";
-      stroke.name = "stroke (16 mm less compression)";
-      chassis.name = "chassis clearance";
-      fit.rgb = NeutralColor(0);
-      stroke.rgb = NeutralColor(1);
-      chassis.rgb = NeutralColor(2);
-      const double lo = robot.free_radius_mm - robot.stroke_mm, hi = robot.free_radius_mm;
-      for (const auto& p : env.poses) {
-        const double rw = route.At(p.s).bore_radius;
-        double cmax = 0;
-        for (const auto& m : p.modules) cmax = std::max(cmax, m.MaxCompression());
-        fit.x.push_back(p.s);
-        fit.y.push_back(std::min(hi - rw, rw - lo));
-        stroke.x.push_back(p.s);
-        stroke.y.push_back(robot.stroke_mm - cmax);
-        chassis.x.push_back(p.s);
-        chassis.y.push_back(p.chassis_clearance_mm - robot.clearance_margin_mm);
-      }
-      margins.series = {fit, stroke, chassis};
-    }
-    charts.push_back({"margins", margins});
-    // Speed ratio in the widest bend and path length vs orientation over one period.
-    const int widest = kinematics::ComputePaths(route, robot, tl, 30).widest_fitting;
-    ChartSpec sweep, length;
-    sweep.title = "Speed ratio in route[" + std::to_string(widest) + "] (" + route.network().fittings[widest].Describe() + ") vs orientation";
-    sweep.x_label = "orientation mu (deg)";
-    sweep.y_label = "track speed / body speed";
-    length.title = "Path length of each track over the route vs orientation";
-    length.x_label = "orientation mu (deg)";
-    length.y_label = "path length (mm)";
-    std::vector<kinematics::OrientationPaths> per_mu;
-    for (int mu = 0; mu <= 120; ++mu) per_mu.push_back(kinematics::ComputePaths(route, robot, tl, mu));
-    for (int i = 0; i < 3; ++i) {
-      Series sr, ln;
-      sr.name = ln.name = std::string("track ") + static_cast<char>('A' + i);
-      sr.rgb = ln.rgb = TrackColor(i);
-      for (int mu = 0; mu <= 120; ++mu) {
-        sr.x.push_back(mu);
-        sr.y.push_back(per_mu[mu].fittings[widest].tracks[i].speed_ratio);
-        ln.x.push_back(mu);
-        ln.y.push_back(per_mu[mu].total_path_mm[i]);
-      }
-      sweep.series.push_back(sr);
-      length.series.push_back(ln);
-    }
-    charts.push_back({"speed_ratio_sweep", sweep});
-    charts.push_back({"path_length_sweep", length});
-    // Each chart at report size and at print size (twice the pixels, same layout).
-    fs::create_directory(dir / "charts" / "print");
-    for (auto& [name, spec] : charts) {
-      WriteChartPng(spec, (dir / "charts" / (name + ".png")).string());
-      out.files.push_back("charts/" + name + ".png");
-      ChartSpec big = spec;
-      big.width *= 2;
-      big.height *= 2;
-      WriteChartPng(big, (dir / "charts" / "print" / (name + ".png")).string());
-      out.files.push_back("charts/print/" + name + ".png");
-    }
-  }
+  if (opt.charts) WriteNetworkCharts(sc, opt, &out);
   return out;
 }
 

@@ -8,11 +8,16 @@
 #include <string>
 #include <vector>
 
-#include "analysis/wall.h"
 #include "dynamics/simulate.h"
 #include "geometry/bore.h"
+#include "kinematics/paths.h"
+#include "mechanics/poses.h"
 #include "network/route.h"
 #include "robot/robot.h"
+
+namespace pipeclimb::study {
+class Study;
+}
 
 namespace pipeclimb::render {
 
@@ -27,10 +32,28 @@ struct RenderOptions {
 struct RenderOutputs {
   std::vector<std::string> files;  ///< every file written, relative to out_dir
   double frame_seconds = 0;        ///< mean time to render one frame
-  /// The simulations behind the drive charts (3ood, cascade, locked, scheduled), so a caller
-  /// need not run them again.
-  std::vector<dynamics::SimResult> simulations;
 };
+
+/// What the pictures show: results computed elsewhere (by a study). Drawing runs no physics.
+struct Scene {
+  const network::Route* route = nullptr;
+  const robot::Robot* robot = nullptr;
+  const geometry::Bore* bore = nullptr;
+  kinematics::Timeline timeline;
+  mechanics::PoseState start;                ///< the robot in the overview
+  std::vector<mechanics::PoseState> frames;  ///< one pose per frame, along the traverse
+  mechanics::OrientationEnvelope envelope;   ///< compression and margins along s
+  /// The drives of the speed and slip charts, in the order 3ood, cascade, locked, scheduled.
+  std::vector<std::pair<dynamics::Layout, const dynamics::SimResult*>> drives;
+  std::vector<kinematics::OrientationPaths> sweep;  ///< mu 0..120 at 1°
+  int widest_fitting = 0;  ///< of the paths at mu 30: the fitting of the speed-ratio sweep
+};
+
+/// The body-centre positions of the frames along the traverse.
+std::vector<double> FrameStations(const kinematics::Timeline& tl, int frames);
+
+/// Asks the study for what the options' pictures need (the study computes; this only gathers).
+Scene GatherScene(study::Study& study, const RenderOptions& options);
 
 /// Pixel counts of an image (for tests): not white, grey (the bore), and of the hue of each of
 /// `colors` (RGB; within 0.3 x `tol` degrees of hue, saturated, not black).
@@ -39,7 +62,8 @@ struct ImageStats {
   long non_white = 0, grey = 0;
   std::vector<long> color_pixels;
 };
-ImageStats ReadImageStats(const std::string& path, const std::vector<std::array<uint8_t, 3>>& colors, int tol = 40);
+ImageStats ReadImageStats(const std::string& path,
+                          const std::vector<std::array<uint8_t, 3>>& colors, int tol = 40);
 
 struct VideoInfo {
   int frames = 0, width = 0, height = 0;
@@ -48,9 +72,10 @@ struct VideoInfo {
 VideoInfo ReadVideoInfo(const std::string& path);
 
 /// Writes overview.png, frames/frame_NNN.png, traverse.webm and charts/*.png into out_dir.
-/// Throws std::runtime_error when a file cannot be written.
-RenderOutputs RenderNetwork(const network::Route& route, const robot::Robot& robot,
-                            const analysis::WallModel& wall, const geometry::Bore& bore,
-                            const RenderOptions& options);
+/// Throws OutputError when a file cannot be written.
+RenderOutputs RenderNetwork(const Scene& scene, const RenderOptions& options);
+
+/// The charts alone (part of RenderNetwork when options.charts).
+void WriteNetworkCharts(const Scene& scene, const RenderOptions& options, RenderOutputs* out);
 
 }  // namespace pipeclimb::render

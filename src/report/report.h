@@ -1,6 +1,7 @@
-// The batch HTML report (SPEC.md §4): index.html with one row per network and a page per network,
-// from the Mustache templates in templates/ (compiled in), written to a temporary folder and moved
-// into place when complete.
+// The batch HTML report (docs/formats.md, "The report"): index.html with one row per network and
+// a page per network, from the Mustache templates in templates/ (compiled in). Every result comes
+// from a study and every data file is written by the records' writers with the CLI's defaults, so
+// each file equals the output of the command docs/formats.md names for it.
 #pragma once
 
 #include <string>
@@ -14,10 +15,9 @@ struct ReportOptions {
   std::vector<std::string> networks;
   std::string out_dir;
   int jobs = 2;
-  std::vector<double> mus = {0, 30, 60};
-  double render_mu_deg = 30;
+  std::vector<double> mus = {0, 30, 60};  ///< the orientations of the speed tables
+  double render_mu_deg = 30;              ///< of the pictures, the simulations and the envelope
   int frames = 12;
-  double check_step_mm = 10;  ///< body-centre station spacing of the verdicts
   std::string version;
 };
 

@@ -3,25 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/files.h"
+#include "core/format.h"
+#include "core/json_reader.h"
 #include "core/limits.h"
-#include "network/json_reader.h"
+#include "core/units.h"
 
 namespace pipeclimb::robot {
 namespace {
 
-using network::JsonReader;
-namespace reader_detail = network::reader_detail;
-
-// One numeric field: where it lives in the file, its member, its allowed range [lo, hi] and its
-// source. The lower bounds are physically meaningful (a 10 g robot, a 0.01 N/mm spring), not just
+// The lower bounds are physically meaningful (a 10 g robot, a 0.01 N/mm spring), not just
 // "positive": a value of 1e-300 would pass "> 0" and make every result meaningless.
-struct Field {
-  const char* key;  // "section.name"
-  double Robot::*member;
-  double lo, hi;
-  const char* source;
-};
-
+using Field = NumericField;
 const Field kFields[] = {
     {"drive.input_rpm", &Robot::input_rpm, 0.1, 10000, "paper: omega_u = 120 rpm at the input U"},
     {"drive.reduction_k", &Robot::reduction_k, 0.01, 1000, "paper: worm gear ratio 1/k = 1/20"},
@@ -32,7 +25,8 @@ const Field kFields[] = {
     {"geometry.free_radius_mm", &Robot::free_radius_mm, 5, 5000,
      "paper: contact radius 138.0 mm (Table I) + preload 1.25 mm"},
     {"geometry.stroke_mm", &Robot::stroke_mm, 0.1, 1000, "paper: maximum compression 16 mm"},
-    {"geometry.tilt_limit_deg", &Robot::tilt_limit_deg, 0.01, 45, "paper: atan(12/150) = 4.574 deg (P 16)"},
+    {"geometry.tilt_limit_deg", &Robot::tilt_limit_deg, 0.01, 45,
+     "paper: atan(12/150) = 4.574 deg (P 16)"},
     {"geometry.chassis_circumradius_mm", &Robot::chassis_circumradius_mm, 1, 5000,
      "assumed: nonagon chassis inside the modules' fully compressed radius (123.25 mm) with room "
      "for the linkages"},
@@ -42,7 +36,8 @@ const Field kFields[] = {
      "assumed: motor, worm gear, nine differentials, three tracked modules (paper gives none)"},
     {"suspension.spring_rate_n_per_mm", &Robot::spring_rate_n_per_mm, 0.01, 1e5,
      "assumed: stiff enough that the 1.25 mm preload holds the robot in a vertical climb "
-     "(3 x 2 x 15 N/mm x 1.25 mm = 112.5 N normal force, 0.6 x 112.5 = 67.5 N > 1.5 x 29.4 N weight)"},
+     "(3 x 2 x 15 N/mm x 1.25 mm = 112.5 N normal force, 0.6 x 112.5 = 67.5 N > 1.5 x 29.4 N "
+     "weight)"},
     {"traction.friction_coefficient", &Robot::friction_coefficient, 0.01, 3,
      "assumed: rubber track on steel pipe, 0.6"},
     {"traction.creep_speed_mm_s", &Robot::creep_speed_mm_s, 0.01, 1000,
@@ -64,6 +59,8 @@ const Field kFields[] = {
      "assumed: traction must exceed 1.5 x the weight component along the pipe"},
 };
 
+std::string Fmt(double v) { return format::Sig(v, 10); }
+
 std::pair<std::string, std::string> Split(const char* key) {
   std::string k(key);
   size_t dot = k.find('.');
@@ -84,7 +81,7 @@ Robot MakeDefault() {
   r.linkage_offsets_mm = {-50, 50};
   r.free_radius_mm = 139.25;
   r.stroke_mm = 16;
-  r.tilt_limit_deg = std::atan(12.0 / 150.0) * 180.0 / M_PI;
+  r.tilt_limit_deg = units::Deg(std::atan(12.0 / 150.0));
   r.chassis_circumradius_mm = 85;
   r.chassis_length_mm = 120;
   r.chassis_sides = 9;
@@ -100,8 +97,11 @@ Robot MakeDefault() {
   r.clearance_margin_mm = 5;
   r.traction_safety_factor = 1.5;
   for (const Field& f : kFields) r.sources[f.key] = f.source;
-  r.sources["geometry.roller_offsets_mm"] = "paper: three rollers per 150 mm module (MSC Adams model); at -75, 0, +75 mm (MODEL.md §6)";
-  r.sources["geometry.linkage_offsets_mm"] = "assumed: front and rear linkages 50 mm either side of the module centre";
+  r.sources["geometry.roller_offsets_mm"] =
+      "paper: three rollers per 150 mm module (MSC Adams model); at -75, 0, +75 mm (docs/model.md "
+      "§6)";
+  r.sources["geometry.linkage_offsets_mm"] =
+      "assumed: front and rear linkages 50 mm either side of the module centre";
   r.sources["geometry.chassis_sides"] = "paper: irregular nonagon chassis";
   return r;
 }
@@ -109,7 +109,7 @@ Robot MakeDefault() {
 }  // namespace
 
 double Robot::OutputRadPerS() const {
-  return input_rpm * 2 * M_PI / 60.0 * output_ratio_j / reduction_k;
+  return units::RadPerS(input_rpm) * output_ratio_j / reduction_k;
 }
 double Robot::BodySpeedMmS() const { return OutputRadPerS() * 0.5 * sprocket_diameter_mm; }
 
@@ -118,24 +118,30 @@ const Robot& DefaultRobot() {
   return r;
 }
 
-Robot ReadRobot(const network::JsonDoc& doc) {
+std::span<const NumericField> NumericFields() { return kFields; }
+
+Robot ReadRobot(const std::string& text, const std::string& file) {
+  const JsonDoc doc = JsonDoc::Parse(text, file);
   JsonReader rd(doc);
   Robot r = DefaultRobot();
   r.file = doc.file();
   const std::string from = "file: " + doc.file();
   rd.Object("", "a pipeclimb-robot/1 object");
-  rd.AllowOnly("", {"format", "name", "drive", "geometry", "mass_kg", "suspension", "traction",
-                    "inertia", "motor", "checks", "sources"},
+  rd.AllowOnly("",
+               {"format", "name", "drive", "geometry", "mass_kg", "suspension", "traction",
+                "inertia", "motor", "checks", "sources"},
                "a pipeclimb-robot/1 file");
   rd.Require("", "format", "a robot file (\"pipeclimb-robot/1\")");
   if (rd.String("/format") != "pipeclimb-robot/1")
-    rd.Fail("/format", "\"" + rd.String("/format") + "\" is not supported (allowed: \"pipeclimb-robot/1\")");
+    rd.Fail("/format",
+            "\"" + rd.String("/format") + "\" is not supported (allowed: \"pipeclimb-robot/1\")");
   r.name = rd.Has("", "name") ? rd.String("/name") : doc.file();
   const std::map<std::string, std::vector<std::string>> sections = {
       {"drive", {"input_rpm", "reduction_k", "output_ratio_j", "sprocket_diameter_mm"}},
-      {"geometry", {"robot_length_mm", "module_length_mm", "roller_offsets_mm", "linkage_offsets_mm",
-                    "free_radius_mm", "stroke_mm", "tilt_limit_deg", "chassis_circumradius_mm",
-                    "chassis_length_mm", "chassis_sides"}},
+      {"geometry",
+       {"robot_length_mm", "module_length_mm", "roller_offsets_mm", "linkage_offsets_mm",
+        "free_radius_mm", "stroke_mm", "tilt_limit_deg", "chassis_circumradius_mm",
+        "chassis_length_mm", "chassis_sides"}},
       {"suspension", {"spring_rate_n_per_mm"}},
       {"traction", {"friction_coefficient", "creep_speed_mm_s", "rolling_resistance_coefficient"}},
       {"inertia", {"output_inertia_kg_m2"}},
@@ -149,7 +155,8 @@ Robot ReadRobot(const network::JsonDoc& doc) {
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
         std::string list;
         for (const auto& k : keys) list += (list.empty() ? "" : ", ") + k;
-        rd.Fail("/" + sec + "/" + it.key(), "unknown field \"" + it.key() + "\" for " + sec + " (allowed: " + list + ")");
+        rd.Fail("/" + sec + "/" + it.key(),
+                "unknown field \"" + it.key() + "\" for " + sec + " (allowed: " + list + ")");
       }
   }
   for (const Field& f : kFields) {
@@ -159,8 +166,7 @@ Robot ReadRobot(const network::JsonDoc& doc) {
     std::string ptr = obj + "/" + name;
     double v = rd.Number(ptr);
     if (!(v >= f.lo) || v > f.hi)
-      rd.Fail(ptr, reader_detail::Fmt(v) + " is outside the allowed range [" +
-                       reader_detail::Fmt(f.lo) + ", " + reader_detail::Fmt(f.hi) + "]");
+      rd.Fail(ptr, Fmt(v) + " is outside the allowed range [" + Fmt(f.lo) + ", " + Fmt(f.hi) + "]");
     r.*f.member = v;
     r.sources[f.key] = from;
   }
@@ -170,13 +176,16 @@ Robot ReadRobot(const network::JsonDoc& doc) {
     if (!rd.Has("/geometry", name)) return;
     const nlohmann::json& v = rd.At(ptr);
     if (!v.is_array() || v.size() < min_n || v.size() > max_n)
-      rd.Fail(ptr, reader_detail::Shown(v) + " is not a list of " + std::to_string(min_n) +
-                       (min_n == max_n ? "" : " to " + std::to_string(max_n)) + " numbers (mm from the module centre)");
+      rd.Fail(ptr, JsonReader::Shown(v) + " is not a list of " + std::to_string(min_n) +
+                       (min_n == max_n ? "" : " to " + std::to_string(max_n)) +
+                       " numbers (mm from the module centre)");
     out.clear();
     for (size_t i = 0; i < v.size(); ++i) {
       double x = rd.Number(ptr + "/" + std::to_string(i));
       if (!out.empty() && x <= out.back())
-        rd.Fail(ptr + "/" + std::to_string(i), reader_detail::Fmt(x) + " is not larger than the value before it (allowed: ascending, front to back)");
+        rd.Fail(
+            ptr + "/" + std::to_string(i),
+            Fmt(x) + " is not larger than the value before it (allowed: ascending, front to back)");
       out.push_back(x);
     }
     r.sources["geometry." + name] = from;
@@ -186,7 +195,8 @@ Robot ReadRobot(const network::JsonDoc& doc) {
   if (rd.Has("/geometry", "chassis_sides")) {
     double n = rd.Number("/geometry/chassis_sides");
     if (n != std::floor(n) || n < 3 || n > 64)
-      rd.Fail("/geometry/chassis_sides", reader_detail::Fmt(n) + " is not allowed (allowed: a whole number from 3 to 64)");
+      rd.Fail("/geometry/chassis_sides",
+              Fmt(n) + " is not allowed (allowed: a whole number from 3 to 64)");
     r.chassis_sides = static_cast<int>(n);
     r.sources["geometry.chassis_sides"] = from;
   }
@@ -195,33 +205,37 @@ Robot ReadRobot(const network::JsonDoc& doc) {
   for (size_t i = 0; i < r.roller_offsets_mm.size(); ++i)
     if (std::abs(r.roller_offsets_mm[i]) > half + 1e-9)
       rd.Fail("/geometry/roller_offsets_mm/" + std::to_string(i),
-              reader_detail::Fmt(r.roller_offsets_mm[i]) + " mm lies outside the module (allowed: within ±" +
-                  reader_detail::Fmt(half) + " mm of its centre)");
+              Fmt(r.roller_offsets_mm[i]) + " mm lies outside the module (allowed: within ±" +
+                  Fmt(half) + " mm of its centre)");
   for (size_t i = 0; i < 2; ++i)
     if (std::abs(r.linkage_offsets_mm[i]) > half + 1e-9)
-      rd.Fail(rd.Has("/geometry", "linkage_offsets_mm") ? "/geometry/linkage_offsets_mm/" + std::to_string(i) : "/geometry/module_length_mm",
-              "linkage at " + reader_detail::Fmt(r.linkage_offsets_mm[i]) + " mm lies outside the module (allowed: within ±" +
-                  reader_detail::Fmt(half) + " mm of its centre)");
+      rd.Fail(rd.Has("/geometry", "linkage_offsets_mm")
+                  ? "/geometry/linkage_offsets_mm/" + std::to_string(i)
+                  : "/geometry/module_length_mm",
+              "linkage at " + Fmt(r.linkage_offsets_mm[i]) +
+                  " mm lies outside the module (allowed: within ±" + Fmt(half) +
+                  " mm of its centre)");
   if (r.stroke_mm >= r.free_radius_mm)
     rd.Fail(rd.Has("/geometry", "stroke_mm") ? "/geometry/stroke_mm" : "/geometry/free_radius_mm",
-            "stroke " + reader_detail::Fmt(r.stroke_mm) + " mm is not smaller than the free radius " +
-                reader_detail::Fmt(r.free_radius_mm) + " mm");
+            "stroke " + Fmt(r.stroke_mm) + " mm is not smaller than the free radius " +
+                Fmt(r.free_radius_mm) + " mm");
   if (r.chassis_circumradius_mm >= r.free_radius_mm - r.stroke_mm)
-    rd.Fail(rd.Has("/geometry", "chassis_circumradius_mm") ? "/geometry/chassis_circumradius_mm" : "/geometry",
-            "chassis circumradius " + reader_detail::Fmt(r.chassis_circumradius_mm) +
+    rd.Fail(rd.Has("/geometry", "chassis_circumradius_mm") ? "/geometry/chassis_circumradius_mm"
+                                                           : "/geometry",
+            "chassis circumradius " + Fmt(r.chassis_circumradius_mm) +
                 " mm reaches the modules' fully compressed radius " +
-                reader_detail::Fmt(r.free_radius_mm - r.stroke_mm) + " mm");
+                Fmt(r.free_radius_mm - r.stroke_mm) + " mm");
   if (r.module_length_mm > r.robot_length_mm)
-    rd.Fail(rd.Has("/geometry", "module_length_mm") ? "/geometry/module_length_mm" : "/geometry/robot_length_mm",
-            "module length " + reader_detail::Fmt(r.module_length_mm) + " mm exceeds the robot length " +
-                reader_detail::Fmt(r.robot_length_mm) + " mm");
+    rd.Fail(rd.Has("/geometry", "module_length_mm") ? "/geometry/module_length_mm"
+                                                    : "/geometry/robot_length_mm",
+            "module length " + Fmt(r.module_length_mm) + " mm exceeds the robot length " +
+                Fmt(r.robot_length_mm) + " mm");
   if (rd.Has("", "sources")) {
     rd.Object("/sources", "an object of strings");
     const nlohmann::json& s = rd.At("/sources");
     for (auto it = s.begin(); it != s.end(); ++it) {
       std::string ptr = "/sources/" + it.key();
-      if (!r.sources.count(it.key()))
-        rd.Fail(ptr, "\"" + it.key() + "\" is not a robot parameter");
+      if (!r.sources.count(it.key())) rd.Fail(ptr, "\"" + it.key() + "\" is not a robot parameter");
       r.sources[it.key()] = rd.String(ptr);
     }
   }
@@ -229,25 +243,7 @@ Robot ReadRobot(const network::JsonDoc& doc) {
 }
 
 Robot LoadRobot(const std::string& path) {
-  return ReadRobot(network::JsonDoc::Load(path, "robot file", limits::kMaxRobotBytes));
-}
-
-nlohmann::json RobotToJson(const Robot& r) {
-  nlohmann::json j;
-  j["format"] = "pipeclimb-robot/1";
-  j["name"] = r.name;
-  for (const Field& f : kFields) {
-    auto [sec, name] = Split(f.key);
-    if (sec.empty())
-      j[name] = r.*f.member;
-    else
-      j[sec][name] = r.*f.member;
-  }
-  j["geometry"]["roller_offsets_mm"] = r.roller_offsets_mm;
-  j["geometry"]["linkage_offsets_mm"] = r.linkage_offsets_mm;
-  j["geometry"]["chassis_sides"] = r.chassis_sides;
-  j["sources"] = r.sources;
-  return j;
+  return ReadRobot(files::ReadInputFile(path, "robot file", limits::kMaxRobotBytes), path);
 }
 
 }  // namespace pipeclimb::robot

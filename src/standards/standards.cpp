@@ -21,7 +21,8 @@ std::vector<std::string> SplitCsv(std::string_view line) {
   size_t start = 0;
   while (true) {
     size_t comma = line.find(',', start);
-    out.emplace_back(line.substr(start, comma == std::string_view::npos ? line.npos : comma - start));
+    out.emplace_back(
+        line.substr(start, comma == std::string_view::npos ? line.npos : comma - start));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -146,18 +147,23 @@ std::string Neighbours(std::string_view nps, const std::vector<std::string>& lis
 
 std::string_view ToString(Status s) {
   switch (s) {
-    case Status::kAgree: return "agree";
-    case Status::kSingle: return "single";
-    case Status::kSingleUnverified: return "single_unverified";
-    case Status::kConflict: return "conflict";
+    case Status::kAgree:
+      return "agree";
+    case Status::kSingle:
+      return "single";
+    case Status::kSingleUnverified:
+      return "single_unverified";
+    case Status::kConflict:
+      return "conflict";
   }
   return "?";
 }
 
 double NominalInches(std::string_view nps) {
   auto bad = [&] {
-    return StandardsError("NPS \"" + std::string(nps) +
-                          "\" is not a nominal pipe size (write it as \"10\", \"1/2\" or \"1-1/4\")");
+    return StandardsError(
+        "NPS \"" + std::string(nps) +
+        "\" is not a nominal pipe size (write it as \"10\", \"1/2\" or \"1-1/4\")");
   };
   auto parse_int = [&](std::string_view s) {
     int v = 0;
@@ -226,7 +232,8 @@ FittingDim LookupFitting(std::string_view nps, std::string_view fitting,
     if (f.fitting == fitting && f.dimension == dimension) have.push_back(f.nps);
   std::ostringstream os;
   os << "ASME B16.9 " << fitting << " " << dimension << " has no entry for NPS " << nps;
-  if (!have.empty()) os << " (the table covers NPS " << have.front() << " to " << have.back() << ")";
+  if (!have.empty())
+    os << " (the table covers NPS " << have.front() << " to " << have.back() << ")";
   os << "; give the dimension explicitly";
   throw StandardsError(os.str());
 }

@@ -29,7 +29,7 @@ struct PipeSize {
   std::string standard;  ///< "B36.10M" or "B36.19M"
   double od_mm = 0;      ///< inch value x 25.4 where the HI table has it, else the metric value
   double wall_mm = 0;
-  double id_mm = 0;      ///< od_mm - 2 wall_mm
+  double id_mm = 0;  ///< od_mm - 2 wall_mm
   Status status = Status::kAgree;
   std::string sources;
   std::string note;
@@ -66,7 +66,8 @@ std::optional<FittingDim> FindFitting(std::string_view nps, std::string_view fit
                                       std::string_view dimension);
 
 /// Fitting dimension; throws StandardsError (saying which sizes the table has) when missing.
-FittingDim LookupFitting(std::string_view nps, std::string_view fitting, std::string_view dimension);
+FittingDim LookupFitting(std::string_view nps, std::string_view fitting,
+                         std::string_view dimension);
 
 /// The sources document (SOURCES.md) as compiled in.
 std::string_view SourcesText();

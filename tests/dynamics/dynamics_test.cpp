@@ -3,6 +3,7 @@
 
 #include "dynamics/simulate.h"
 #include "kinematics/paths.h"
+#include "pcf/pcf.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
@@ -11,11 +12,13 @@ using network::Route;
 
 namespace {
 
-Route Paper() { return Route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json"))); }
+Route Paper() {
+  return Route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+}
 
-SimResult Run(const Route& route, const robot::Robot& robot, double mu, Layout layout, double dt = 0.01,
-              double design_mu = 0) {
-  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+SimResult Run(const Route& route, const robot::Robot& robot, double mu, Layout layout,
+              double dt = 0.01, double design_mu = 0) {
+  mechanics::WallModel wall(route, nullptr, mechanics::WallMode::kAuto);
   SimOptions o;
   o.layout = layout;
   o.dt_s = dt;
@@ -24,7 +27,7 @@ SimResult Run(const Route& route, const robot::Robot& robot, double mu, Layout l
 }
 
 robot::Robot With(const std::string& json) {
-  return robot::ReadRobot(network::JsonDoc::Parse(R"({"format": "pipeclimb-robot/1", )" + json + "}", "t.json"));
+  return robot::ReadRobot(R"({"format": "pipeclimb-robot/1", )" + json + "}", "t.json");
 }
 
 // Mean of a per-sample quantity over samples with s in [a, b].
@@ -43,7 +46,8 @@ double MeanOver(const SimResult& r, double a, double b, F f) {
 
 }  // namespace
 
-TEST_CASE("The 3-OOD's side gears reduce to its output map; equal static torques (P 1-7)", "[dynamics]") {
+TEST_CASE("The 3-OOD's side gears reduce to its output map; equal static torques (P 1-7)",
+          "[dynamics]") {
   const robot::Robot& r = robot::DefaultRobot();
   SideGearModel sg(r);
   const double wu = r.input_rpm * 2 * M_PI / 60;
@@ -54,7 +58,8 @@ TEST_CASE("The 3-OOD's side gears reduce to its output map; equal static torques
   CHECK((sg.ring * w - Eigen::Vector3d::Constant(2 * wu / r.reduction_k)).norm() < 1e-12);
   CHECK((sg.outputs * w - out).norm() < 1e-12);
   // (P 3): O1 = 2 j w_u / k - j (w2 + w4) / 2.
-  CHECK(out[0] == Approx(2 * r.output_ratio_j * wu / r.reduction_k - r.output_ratio_j * (w[1] + w[3]) / 2));
+  CHECK(out[0] ==
+        Approx(2 * r.output_ratio_j * wu / r.reduction_k - r.output_ratio_j * (w[1] + w[3]) / 2));
   // Outputs whose sum is wrong are not reachable.
   CHECK_THROWS(sg.SideGears(Eigen::Vector3d(1, 1, 1), wu));
   // One internal mode: side-gear motions that move neither a ring nor an output.
@@ -86,7 +91,9 @@ TEST_CASE("3-OOD on the paper network: bend speeds, traverse time, slip and ener
     for (auto [fit, s] : {std::pair{1, 879.0}, std::pair{3, 2216.0}}) {
       for (int i = 0; i < 3; ++i) {
         double u = MeanOver(res, s - 20, s + 20, [i](const Sample& x) { return x.u_mm_s[i]; });
-        double mean = MeanOver(res, s - 20, s + 20, [](const Sample& x) { return (x.u_mm_s[0] + x.u_mm_s[1] + x.u_mm_s[2]) / 3; });
+        double mean = MeanOver(res, s - 20, s + 20, [](const Sample& x) {
+          return (x.u_mm_s[0] + x.u_mm_s[1] + x.u_mm_s[2]) / 3;
+        });
         double want = mean * paths.fittings[fit].tracks[i].speed_ratio;
         INFO("mu " << mu << " route[" << fit << "] track " << i);
         CHECK(u == Approx(want).epsilon(0.005));
@@ -98,7 +105,8 @@ TEST_CASE("3-OOD on the paper network: bend speeds, traverse time, slip and ener
     CHECK(std::abs(res.summary.energy.BalanceError()) < 0.01);
   }
   // With ample friction the traverse takes the kinematic 56.2 s.
-  SimResult ample = Run(route, With(R"("traction": {"friction_coefficient": 3.0})"), 30, Layout::k3ood);
+  SimResult ample =
+      Run(route, With(R"("traction": {"friction_coefficient": 3.0})"), 30, Layout::k3ood);
   CHECK(ample.summary.traverse_time_s == Approx(ample.summary.kinematic_time_s).epsilon(0.005));
 }
 
@@ -117,7 +125,8 @@ TEST_CASE("Halving the step changes the summary by under 0.1 %", "[dynamics]") {
   }
 }
 
-TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing capacity", "[dynamics]") {
+TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing capacity",
+          "[dynamics]") {
   Route route = Paper();
   SimResult c = Run(route, robot::DefaultRobot(), 0, Layout::kCascade);
   double z = MeanOver(c, 150, 450, [](const Sample& x) { return x.slip_mm_s[0]; });
@@ -134,7 +143,7 @@ TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing
     for (int it = 0; it < 14; ++it) {
       double m = 0.5 * (lo + hi);
       robot::Robot r = With(R"("mass_kg": )" + std::to_string(m));
-      analysis::WallModel wall(riser, nullptr, analysis::WallMode::kAuto);
+      mechanics::WallModel wall(riser, nullptr, mechanics::WallMode::kAuto);
       SimOptions o;
       o.layout = layout;
       o.record = false;
@@ -148,7 +157,8 @@ TEST_CASE("Cascade: output Z slips most in the climb; two thirds of the climbing
   CHECK(mc / m3 == Approx(2.0 / 3.0).epsilon(0.05));
 }
 
-TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design orientation", "[dynamics]") {
+TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design orientation",
+          "[dynamics]") {
   Route route = Paper();
   SimResult locked = Run(route, robot::DefaultRobot(), 0, Layout::kLocked);
   SimResult ood = Run(route, robot::DefaultRobot(), 0, Layout::k3ood);
@@ -166,7 +176,7 @@ TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design o
 
 TEST_CASE("DC motor line: slows under load, energy closes", "[dynamics]") {
   Route route = Paper();
-  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+  mechanics::WallModel wall(route, nullptr, mechanics::WallMode::kAuto);
   SimOptions o;
   o.dc_motor = true;
   for (Layout l : {Layout::k3ood, Layout::kCascade, Layout::kLocked}) {
@@ -182,8 +192,10 @@ TEST_CASE("DC motor line: slows under load, energy closes", "[dynamics]") {
     CHECK(flat < rb.motor_no_load_rpm);
     // tau = stall (1 - w / no_load): the torque it delivers in the climb matches its speed.
     double torque = MeanOver(r, 200, 450, [](const Sample& x) { return x.motor_torque_nm; });
-    CHECK(torque == Approx(rb.motor_stall_torque_nm * (1 - climb / rb.motor_no_load_rpm)).epsilon(0.02));
+    CHECK(torque ==
+          Approx(rb.motor_stall_torque_nm * (1 - climb / rb.motor_no_load_rpm)).epsilon(0.02));
   }
   o.layout = Layout::kScheduled;
-  CHECK_THROWS_AS(Simulate(route, robot::DefaultRobot(), wall, 30, o), std::invalid_argument);
+  CHECK_THROWS_AS(Simulate(route, robot::DefaultRobot(), wall, 30, o),
+                  InternalError);  // the CLI refuses it first
 }

@@ -1,8 +1,9 @@
+#include "geometry/bore.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 
-#include "geometry/bore.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
@@ -52,11 +53,13 @@ TEST_CASE("Every fitting mesh and the route mesh are closed, manifold and outwar
   CheckClosed(all);
   // The route mesh is the fittings joined: its volume is their sum.
   double sum = 0;
-  for (size_t i = 0; i < route.fittings().size(); ++i) sum += bore.FittingStats(static_cast<int>(i)).volume_mm3;
+  for (size_t i = 0; i < route.fittings().size(); ++i)
+    sum += bore.FittingStats(static_cast<int>(i)).volume_mm3;
   CHECK(all.volume_mm3 == Approx(sum).epsilon(1e-9));
 }
 
-TEST_CASE("Mesh volumes match the analytic volumes within the tessellation tolerance", "[geometry]") {
+TEST_CASE("Mesh volumes match the analytic volumes within the tessellation tolerance",
+          "[geometry]") {
   for (double tol : {1.0, 0.2, 0.05}) {
     Route route = BuildRoute(NetworkJson(R"([
       {"type": "pipe", "length_mm": 750},
@@ -156,6 +159,7 @@ TEST_CASE("Exported meshes read back closed, in every format", "[geometry]") {
     CHECK(back.closed);
     CHECK(back.volume_mm3 == Approx(ref.volume_mm3).epsilon(1e-6));
   }
-  CHECK_THROWS_AS(bore.Write((dir / "bore.xyz").string()), std::invalid_argument);
+  CHECK_THROWS_AS(bore.Write((dir / "bore.xyz").string()),
+                  InternalError);  // the options check it first
   std::filesystem::remove_all(dir);
 }

@@ -1,8 +1,11 @@
+#include "kinematics/paths.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 
-#include "kinematics/paths.h"
+#include "core/ids.h"
+#include "pcf/pcf.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
@@ -14,11 +17,12 @@ using pipeclimb::testing::NetworkJson;
 
 namespace {
 Route PaperRoute() {
-  return Route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+  return Route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
 }
 }  // namespace
 
-TEST_CASE("The paper's Table I: speed ratios and speeds in the elbow and the return", "[kinematics]") {
+TEST_CASE("The paper's Table I: speed ratios and speeds in the elbow and the return",
+          "[kinematics]") {
   Route route = PaperRoute();
   const robot::Robot& robot = robot::DefaultRobot();
   Timeline tl = MakeTimeline(route, robot);
@@ -29,8 +33,8 @@ TEST_CASE("The paper's Table I: speed ratios and speeds in the elbow and the ret
 
   struct Row {
     double mu;
-    std::array<double, 3> ratio;        // to four decimals (issue 3)
-    std::array<double, 3> paper_mm_s;   // Table I, computed with pi = 3.14
+    std::array<double, 3> ratio;       // to four decimals (issue 3)
+    std::array<double, 3> paper_mm_s;  // Table I, computed with pi = 3.14
   };
   const Row rows[] = {{0, {0.6706, 1.1647, 1.1647}, {33.69, 58.51, 58.51}},
                       {30, {0.7148, 1.2852, 1.0000}, {35.90, 64.57, 50.24}},
@@ -39,7 +43,7 @@ TEST_CASE("The paper's Table I: speed ratios and speeds in the elbow and the ret
     OrientationPaths op = ComputePaths(route, robot, tl, row.mu);
     for (int fit : {1, 3}) {
       for (int i = 0; i < 3; ++i) {
-        INFO("mu " << row.mu << " route[" << fit << "] track " << kTrackIds[i]);
+        INFO("mu " << row.mu << " route[" << fit << "] track " << TrackLetter(i));
         const TrackPath& tp = op.fittings[fit].tracks[i];
         CHECK(std::round(tp.speed_ratio * 1e4) / 1e4 == Approx(row.ratio[i]).margin(1e-9));
         CHECK(tp.speed_mm_s == Approx(row.paper_mm_s[i] * M_PI / 3.14).epsilon(5e-4));
@@ -47,12 +51,14 @@ TEST_CASE("The paper's Table I: speed ratios and speeds in the elbow and the ret
     }
     // Straights: every track at the body speed.
     for (int fit : {0, 2, 4})
-      for (const auto& tp : op.fittings[fit].tracks) CHECK(tp.speed_ratio == Approx(1).margin(1e-12));
+      for (const auto& tp : op.fittings[fit].tracks)
+        CHECK(tp.speed_ratio == Approx(1).margin(1e-12));
   }
   // Timeline: vertical 0-9 s, elbow 9-22 s, ... total 56.2 s.
   OrientationPaths op = ComputePaths(route, robot, tl, 0);
   CHECK(op.fittings[0].t_leave_s == Approx(450 / tl.body_speed_mm_s));
-  CHECK(op.fittings[1].t_leave_s - op.fittings[1].t_enter_s == Approx(419 * M_PI / 2 / tl.body_speed_mm_s));
+  CHECK(op.fittings[1].t_leave_s - op.fittings[1].t_enter_s ==
+        Approx(419 * M_PI / 2 / tl.body_speed_mm_s));
   CHECK(op.fittings[4].t_leave_s == Approx(tl.traverse_time_s));
 }
 
@@ -72,12 +78,13 @@ TEST_CASE("In every arc the mean track speed is the body speed", "[kinematics]")
 TEST_CASE("Contact points followed along the route travel the closed-form paths", "[kinematics]") {
   // Second computation: integrate |dc| for c(s) = p(s) + r_w(s) u_i(s), from the frames only.
   std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(pipeclimb::testing::SourcePath("networks")))
+  for (const auto& e :
+       std::filesystem::directory_iterator(pipeclimb::testing::SourcePath("networks")))
     if (e.path().extension() == ".json") files.push_back(e.path().string());
   REQUIRE(files.size() >= 5);
   const robot::Robot& robot = robot::DefaultRobot();
   for (const std::string& file : files) {
-    Route route(network::LoadNetwork(file));
+    Route route(pcf::LoadNetworkFile(file));
     Timeline tl = MakeTimeline(route, robot);
     for (double mu : {0.0, 30.0, 60.0, 17.3}) {
       OrientationPaths op = ComputePaths(route, robot, tl, mu);
@@ -101,7 +108,7 @@ TEST_CASE("Contact points followed along the route travel the closed-form paths"
           }
         }
         for (int i = 0; i < 3; ++i) {
-          INFO(file << " mu " << mu << " route[" << g.index << "] track " << kTrackIds[i]);
+          INFO(file << " mu " << mu << " route[" << g.index << "] track " << TrackLetter(i));
           CHECK(integrated[i] == Approx(fp.tracks[i].path_mm).margin(0.01));
         }
       }
@@ -109,7 +116,8 @@ TEST_CASE("Contact points followed along the route travel the closed-form paths"
   }
 }
 
-TEST_CASE("Two bends in perpendicular planes: inner and outer tracks by hand geometry", "[kinematics]") {
+TEST_CASE("Two bends in perpendicular planes: inner and outer tracks by hand geometry",
+          "[kinematics]") {
   // Up (+z), turn toward +x, then a horizontal turn toward +y.
   Route route = BuildRoute(NetworkJson(R"([
     {"type": "pipe", "length_mm": 400},
@@ -141,5 +149,8 @@ TEST_CASE("Two bends in perpendicular planes: inner and outer tracks by hand geo
 
 TEST_CASE("A route shorter than the robot has no timeline", "[kinematics]") {
   Route route = BuildRoute(NetworkJson(R"([{"type": "pipe", "length_mm": 150}])"));
-  CHECK_THROWS_WITH(MakeTimeline(route, robot::DefaultRobot()), Catch::Contains("test.json: route: the route (150 mm of centreline) is too short for the robot"));
+  CHECK_THROWS_WITH(
+      MakeTimeline(route, robot::DefaultRobot()),
+      Catch::Contains(
+          "test.json: route: the route (150 mm of centreline) is too short for the robot"));
 }

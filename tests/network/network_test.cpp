@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include "core/json_doc.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
@@ -21,7 +22,8 @@ InputError ErrorOf(const std::string& text) {
 }  // namespace
 
 TEST_CASE("JSON values keep their line and column", "[network][json]") {
-  const std::string text = "{\n  \"a\": 1,\n  \"b\": [true,\n        \"x\"],\n  \"c\": {\"d\": -2.5e3}\n}";
+  const std::string text =
+      "{\n  \"a\": 1,\n  \"b\": [true,\n        \"x\"],\n  \"c\": {\"d\": -2.5e3}\n}";
   JsonDoc doc = JsonDoc::Parse(text, "t.json");
   CHECK(doc.LocOf("/a").line == 2);
   CHECK(doc.LocOf("/a").column == 8);
@@ -52,7 +54,8 @@ TEST_CASE("JSON syntax errors and duplicate keys are located", "[network][json]"
     CHECK_THAT(e.what(), Catch::Contains("duplicate key \"a\""));
   }
   CHECK_THROWS_WITH(JsonDoc::Parse("", "empty.json"), Catch::Contains("empty.json"));
-  CHECK_THROWS_WITH(JsonDoc::Parse("{\"x\": 1e400}", "big.json"), Catch::StartsWith("big.json:1:7: x: 1e400 is out of range"));
+  CHECK_THROWS_WITH(JsonDoc::Parse("{\"x\": 1e400}", "big.json"),
+                    Catch::StartsWith("big.json:1:7: x: 1e400 is out of range"));
 }
 
 TEST_CASE("Validation errors name the field, the value and what is allowed", "[network]") {
@@ -81,14 +84,17 @@ TEST_CASE("Validation errors name the field, the value and what is allowed", "[n
   CHECK(e.field() == "route[0].lenght_mm");
   CHECK_THAT(e.message(), Catch::Contains("unknown field"));
 
-  e = ErrorOf(NetworkJson(R"([{"type": "pipe", "length_mm": 100}])", R"({"nps": "11", "schedule": "40"})"));
+  e = ErrorOf(
+      NetworkJson(R"([{"type": "pipe", "length_mm": 100}])", R"({"nps": "11", "schedule": "40"})"));
   CHECK(e.field() == "pipe.nps");
   CHECK_THAT(e.message(), Catch::Contains("10, 12"));
 
-  e = ErrorOf(NetworkJson(R"([{"type": "pipe", "length_mm": 100}])", R"({"nps": "10", "schedule": "41"})"));
+  e = ErrorOf(
+      NetworkJson(R"([{"type": "pipe", "length_mm": 100}])", R"({"nps": "10", "schedule": "41"})"));
   CHECK(e.field() == "pipe.schedule");
 
-  e = ErrorOf(NetworkJson(R"([{"type": "bend", "angle_deg": 90, "radius_mm": 100, "toward": "+x"}])"));
+  e = ErrorOf(
+      NetworkJson(R"([{"type": "bend", "angle_deg": 90, "radius_mm": 100, "toward": "+x"}])"));
   CHECK(e.field() == "route[0].radius_mm");
   CHECK_THAT(e.message(), Catch::Contains("bore radius"));
 
@@ -100,7 +106,8 @@ TEST_CASE("Validation errors name the field, the value and what is allowed", "[n
   CHECK(e.field() == "route[1]");
   CHECK_THAT(e.message(), Catch::Contains("cap"));
 
-  e = ErrorOf(NetworkJson(R"([{"type": "bend", "angle_deg": 30, "radius_d": 3, "toward": "+x"}])", R"({"id_mm": 276})"));
+  e = ErrorOf(NetworkJson(R"([{"type": "bend", "angle_deg": 30, "radius_d": 3, "toward": "+x"}])",
+                          R"({"id_mm": 276})"));
   CHECK(e.field() == "route[0].radius_d");
 }
 
@@ -115,15 +122,15 @@ TEST_CASE("B16.9 dimensions are taken for the pipe's NPS", "[network]") {
     {"type": "tee", "branch_toward": "+z"},
     {"type": "cap"}])"));
   const auto& f = net.fittings;
-  CHECK(f[0].radius_mm == 381);
-  CHECK(f[1].radius_mm == 254);
-  CHECK(f[2].radius_mm == 381);  // a 45° elbow has the 90° elbow's radius
-  CHECK(f[3].radius_mm == 381);  // return: O / 2 = 762 / 2
-  CHECK(f[4].radius_mm == Approx(3 * 10 * 25.4));
-  CHECK(f[5].length_mm == 178);  // H, NPS 10 large end
+  CHECK(f[0].arc()->radius_mm == 381);
+  CHECK(f[1].arc()->radius_mm == 254);
+  CHECK(f[2].arc()->radius_mm == 381);  // a 45° elbow has the 90° elbow's radius
+  CHECK(f[3].arc()->radius_mm == 381);  // return: O / 2 = 762 / 2
+  CHECK(f[4].arc()->radius_mm == Approx(3 * 10 * 25.4));
+  CHECK(f[5].get<Reducer>()->length_mm == 178);  // H, NPS 10 large end
   CHECK(f[5].pipe_out.id_mm == Approx(219.075 - 2 * 8.179).margin(1e-3));
-  CHECK(f[6].length_mm == 178);  // NPS 8 tee C (after the reducer)
-  CHECK(f[7].length_mm == 102);  // NPS 8 cap E
+  CHECK(f[6].get<Tee>()->center_to_end_mm == 178);  // NPS 8 tee C (after the reducer)
+  CHECK(f[7].get<Cap>()->length_mm == 102);         // NPS 8 cap E
   CHECK(f[2].dims.size() == 2);  // R and the table's B, with R tan 22.5° beside it
   CHECK(f[0].dims[0].status == "agree");
 }

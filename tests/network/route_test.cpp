@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "pcf/pcf.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
@@ -31,7 +32,7 @@ const std::string kPipe = R"({"nps": "10", "schedule": "40"})";
 }  // namespace
 
 TEST_CASE("The paper network's centreline is 3024.49 mm", "[route]") {
-  Route route(LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+  Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
   // 550 + 419 pi/2 + 350 + 419 pi + 150 (the paper's 3023.49 took pi = 3.14)
   CHECK(route.length() == Approx(1050 + 419 * 1.5 * M_PI).margin(1e-9));
   CHECK(route.length() == Approx(3024.49).margin(0.05));
@@ -63,7 +64,8 @@ TEST_CASE("End point and direction of every fitting type", "[route]") {
     CheckVec(d, c * z + s * y);
   }
   SECTION("180° SR return: end = p + 2R n, reversed") {
-    auto [p, d] = end_of(R"({"type": "elbow", "angle_deg": 180, "radius": "short", "toward": "-x"})");
+    auto [p, d] =
+        end_of(R"({"type": "elbow", "angle_deg": 180, "radius": "short", "toward": "-x"})");
     CheckVec(p, p0 - 508 * x);  // O = 508 for NPS 10
     CheckVec(d, -z);
   }
@@ -74,12 +76,14 @@ TEST_CASE("End point and direction of every fitting type", "[route]") {
     CheckVec(d, std::cos(a) * z - std::sin(a) * y);
   }
   SECTION("concentric reducer") {
-    auto [p, d] = end_of(R"({"type": "reducer", "kind": "concentric", "to": {"nps": "8", "schedule": "40"}})");
+    auto [p, d] = end_of(
+        R"({"type": "reducer", "kind": "concentric", "to": {"nps": "8", "schedule": "40"}})");
     CheckVec(p, p0 + 178 * z);
     CheckVec(d, z);
   }
   SECTION("eccentric reducer keeps the flat side in line") {
-    auto [p, d] = end_of(R"({"type": "reducer", "kind": "eccentric", "flat": "-x", "to": {"nps": "8", "schedule": "40"}})");
+    auto [p, d] = end_of(
+        R"({"type": "reducer", "kind": "eccentric", "flat": "-x", "to": {"nps": "8", "schedule": "40"}})");
     const double r8 = 0.5 * (8.625 - 2 * 0.322) * 25.4;  // NPS 8 Sch 40 from its inch values
     CheckVec(p, p0 + 178 * z - (r10 - r8) * x);
     CheckVec(d, z);

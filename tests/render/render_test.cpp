@@ -1,16 +1,17 @@
+#include "render/render.h"
+
 #include <catch2/catch.hpp>
 #include <filesystem>
 
 #include "render/chart.h"
-#include "render/render.h"
+#include "study/study.h"
 #include "support/test_networks.h"
 
 using namespace pipeclimb;
 
 TEST_CASE("render writes an overview, frames, a video and charts with content", "[render][slow]") {
-  network::Route route(network::LoadNetwork(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
-  geometry::Bore bore(route);
-  analysis::WallModel wall(route, nullptr, analysis::WallMode::kAuto);
+  study::Study study(pipeclimb::testing::SourcePath("networks/mpc3-paper.json"),
+                     robot::DefaultRobot());
   auto dir = std::filesystem::temp_directory_path() / "pipeclimb_render_test";
   std::filesystem::remove_all(dir);
   render::RenderOptions o;
@@ -19,9 +20,10 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
   o.width = 640;
   o.height = 360;
   o.out_dir = dir.string();
-  render::RenderOutputs out = render::RenderNetwork(route, robot::DefaultRobot(), wall, bore, o);
+  render::RenderOutputs out = render::RenderNetwork(render::GatherScene(study, o), o);
   CHECK(out.files.size() == 1 + 6 + 1 + 2 * (1 + 8 + 1 + 2));
-  const std::vector<std::array<uint8_t, 3>> tracks = {render::TrackColor(0), render::TrackColor(1), render::TrackColor(2)};
+  const std::vector<std::array<uint8_t, 3>> tracks = {render::TrackColor(0), render::TrackColor(1),
+                                                      render::TrackColor(2)};
   auto overview = render::ReadImageStats((dir / "overview.png").string(), tracks);
   CHECK(overview.width == 640);
   CHECK(overview.non_white > 0.05 * 640 * 360);  // not blank
@@ -40,7 +42,8 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
     for (long c : f.color_pixels) shown += c > 24 * 24 + 200;
     CHECK(shown >= 2);
   }
-  auto margins = render::ReadImageStats((dir / "charts" / "margins.png").string(), {render::NeutralColor(1), render::NeutralColor(2)}, 12);
+  auto margins = render::ReadImageStats((dir / "charts" / "margins.png").string(),
+                                        {render::NeutralColor(1), render::NeutralColor(2)}, 12);
   for (long n : margins.color_pixels) CHECK(n > 200);
   auto print = render::ReadImageStats((dir / "charts" / "print" / "margins.png").string(), {});
   CHECK(print.width == 2000);
@@ -48,8 +51,9 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
   CHECK(v.frames == 6);
   CHECK(v.width == 640);
   CHECK(v.height == 360);
-  for (const char* chart : {"compression.png", "track_speeds_3ood.png", "slip_locked.png", "track_speeds_cascade.png",
-                            "speed_ratio_sweep.png", "path_length_sweep.png", "print/track_speeds_3ood.png"}) {
+  for (const char* chart :
+       {"compression.png", "track_speeds_3ood.png", "slip_locked.png", "track_speeds_cascade.png",
+        "speed_ratio_sweep.png", "path_length_sweep.png", "print/track_speeds_3ood.png"}) {
     auto c = render::ReadImageStats((dir / "charts" / chart).string(), tracks, 12);
     INFO(chart);
     for (long n : c.color_pixels) CHECK(n > 200);  // every track's series is drawn in its colour

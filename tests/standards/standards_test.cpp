@@ -1,7 +1,7 @@
+#include "standards/standards.h"
+
 #include <catch2/catch.hpp>
 #include <cmath>
-
-#include "standards/standards.h"
 
 using namespace pipeclimb::standards;
 
@@ -53,7 +53,8 @@ TEST_CASE("The tables follow B16.9's own rules where the rules hold", "[standard
     double in = NominalInches(nps);
     if (in < 1 || in > 24) continue;
     if (nps == "3/4") continue;
-    if (auto a = FindFitting(nps, "elbow90_lr", "A")) CHECK(a->mm == Approx(1.5 * in * 25.4).margin(1.0));
+    if (auto a = FindFitting(nps, "elbow90_lr", "A"))
+      CHECK(a->mm == Approx(1.5 * in * 25.4).margin(1.0));
     if (auto a = FindFitting(nps, "elbow90_sr", "A")) CHECK(a->mm == Approx(in * 25.4).margin(1.0));
     auto a = FindFitting(nps, "elbow90_lr", "A");
     auto o = FindFitting(nps, "return180_lr", "O");

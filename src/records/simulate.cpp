@@ -1,0 +1,115 @@
+// pipeclimb-simulate/1: the summary of each drive (traverse time, energy, slip per track, climbing
+// margin), and the time series as CSV.
+#include <cmath>
+#include <ostream>
+
+#include "core/format.h"
+#include "core/ids.h"
+#include "core/table.h"
+#include "records/records.h"
+
+namespace pipeclimb::records {
+namespace {
+using format::Fixed;
+using format::Round;
+
+void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
+  w.BeginObject();
+  if (std::isfinite(s.climb_margin))
+    w.Field("climb_margin", Round(s.climb_margin, 4));
+  else
+    w.Key("climb_margin").Null();
+  w.Field("completed", s.completed).Field("distance_mm", Round(s.distance_mm, 3));
+  w.Key("energy")
+      .BeginObject()
+      .Field("balance_error", Round(s.energy.BalanceError(), 6))
+      .Field("kinetic_J", Round(s.energy.kinetic_j, 6))
+      .Field("motor_J", Round(s.energy.motor_j, 5))
+      .Field("potential_J", Round(s.energy.potential_j, 5))
+      .Field("rolling_J", Round(s.energy.rolling_j, 5))
+      .Field("slip_J", Round(s.energy.slip_j, 5))
+      .EndObject();
+  w.Field("kinematic_time_s", Round(s.kinematic_time_s, 4)).Field("lost_mm", Round(s.lost_mm, 4));
+  w.Key("tracks").BeginArray();
+  for (int i = 0; i < 3; ++i)
+    w.BeginObject()
+        .Field("id", TrackName(i))
+        .Field("max_slip_mm_s", Round(s.max_slip_mm_s[i], 5))
+        .Field("rms_slip_mm_s", Round(s.rms_slip_mm_s[i], 5))
+        .EndObject();
+  w.EndArray().Field("traverse_time_s", Round(s.traverse_time_s, 4)).EndObject();
+}
+}  // namespace
+
+void WriteSimulateJson(JsonWriter& w, const SimulateRun& s) {
+  const network::Network& net = s.route->network();
+  w.BeginObject();
+  if (s.compare) {
+    w.Key("drives").BeginArray();
+    for (const auto& r : s.runs) {
+      w.BeginObject().Field("drive", dynamics::ToString(r.layout)).Key("summary");
+      SummaryJson(w, r.result->summary);
+      w.EndObject();
+    }
+    w.EndArray();
+  } else {
+    w.Field("drive", dynamics::ToString(s.runs.front().layout));
+  }
+  w.Field("dt_ms", s.dt_ms).Field("file", net.file).Field("format", "pipeclimb-simulate/1");
+  w.Field("mu_deg", s.mu_deg).Field("name", net.name);
+  if (!s.compare) {
+    w.Key("summary");
+    SummaryJson(w, s.runs.front().result->summary);
+  }
+  w.EndObject();
+}
+
+void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
+  const network::Network& net = s.route->network();
+  os << net.name << "  (" << net.file << "), mu = " << Fixed(s.mu_deg, 1) << " deg, step "
+     << Fixed(s.dt_ms, 2) << " ms\n\n";
+  std::vector<std::string> header = {"quantity"};
+  for (const auto& r : s.runs) header.push_back(std::string(dynamics::ToString(r.layout)));
+  TextTable t(header);
+  auto row = [&](const std::string& name, auto get) {
+    std::vector<std::string> cells = {name};
+    for (const auto& r : s.runs) cells.push_back(get(r.result->summary));
+    t.Add(cells);
+  };
+  row("traverse time s", [](const auto& x) {
+    return x.completed ? Fixed(x.traverse_time_s, 3)
+                       : "stalled at " + Fixed(x.distance_mm, 0) + " mm";
+  });
+  row("kinematic time s", [](const auto& x) { return Fixed(x.kinematic_time_s, 3); });
+  row("tracks ahead of body mm", [](const auto& x) { return Fixed(x.lost_mm, 2); });
+  row("motor work J", [](const auto& x) { return Fixed(x.energy.motor_j, 3); });
+  row("potential J", [](const auto& x) { return Fixed(x.energy.potential_j, 3); });
+  row("slip loss J", [](const auto& x) { return Fixed(x.energy.slip_j, 4); });
+  row("rolling loss J", [](const auto& x) { return Fixed(x.energy.rolling_j, 3); });
+  row("balance error %", [](const auto& x) { return Fixed(100 * x.energy.BalanceError(), 4); });
+  for (int i = 0; i < 3; ++i)
+    row("rms / max slip " + TrackName(i) + " mm/s", [i](const auto& x) {
+      return Fixed(x.rms_slip_mm_s[i], 3) + " / " + Fixed(x.max_slip_mm_s[i], 2);
+    });
+  row("climb margin x",
+      [](const auto& x) { return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-"; });
+  t.Print(os);
+}
+
+void WriteSeriesCsv(std::ostream& os, const dynamics::SimResult& r) {
+  os.precision(8);
+  os << "t_s,s_mm,v_mm_s";
+  for (char id : {'A', 'B', 'C'})
+    os << ",u_" << id << "_mm_s,g_" << id << "_mm_s,slip_" << id << "_mm_s,F_" << id << "_n,N_"
+       << id << "_n";
+  os << ",motor_torque_nm,motor_power_w,motor_rpm\n";
+  for (const auto& s : r.series) {
+    os << s.t_s << "," << s.s_mm << "," << s.v_mm_s;
+    for (int i = 0; i < 3; ++i)
+      os << "," << s.u_mm_s[i] << "," << s.g_mm_s[i] << "," << s.slip_mm_s[i] << "," << s.force_n[i]
+         << "," << s.normal_n[i];
+    os << "," << s.motor_torque_nm << "," << s.motor_power_w << "," << s.motor_rpm << "\n";
+  }
+}
+
+}  // namespace pipeclimb::records

@@ -1,0 +1,289 @@
+// The page of one network: verdicts, the paper's comparison (for its network), the network and
+// its fittings, track speeds, the drives under load, envelopes, the traverse, the robot. Its data
+// files are the records the CLI writes for the same network and options.
+#include <cmath>
+#include <ostream>
+
+#include "core/errors.h"
+#include "core/files.h"
+#include "core/format.h"
+#include "core/ids.h"
+#include "core/text.h"
+#include "render/render.h"
+#include "report/internal.h"
+#include "verdicts/verdicts.h"
+
+namespace pipeclimb::report::detail {
+namespace {
+
+namespace fs = std::filesystem;
+using kainjow::mustache::data;
+using kainjow::mustache::list;
+
+std::string Utf8(const std::string& s) { return text::ValidUtf8(s); }
+
+// Writes a record as the CLI prints it: the JSON document and a newline.
+void WriteJsonFile(const fs::path& p, const std::function<void(JsonWriter&)>& write) {
+  files::AtomicFile f(p.string());
+  {
+    JsonWriter w(f.out());
+    write(w);
+  }
+  f.out() << "\n";
+  f.Commit();
+}
+
+void WriteTextFile(const fs::path& p, const std::function<void(std::ostream&)>& write) {
+  files::AtomicFile f(p.string());
+  write(f.out());
+  f.Commit();
+}
+
+std::string Dims(const network::Fitting& f) {
+  std::string dims;
+  for (const auto& d : f.dims)
+    dims += (dims.empty() ? "" : "; ") + d.name + " " + F(d.mm, 1) + " (" +
+            (d.status == "given" ? d.source : d.source + ", " + d.status) + ")";
+  return dims;
+}
+
+list SpeedRows(const network::Network& net, const kinematics::OrientationPaths& op) {
+  list rows;
+  for (const auto& f : op.fittings) {
+    const auto& t = f.tracks;
+    data r;
+    r.set("index", std::to_string(f.index));
+    r.set("what", net.fittings[f.index].Describe());
+    r.set("centreline", F(f.centerline_mm, 2));
+    r.set("ratio",
+          F(t[0].speed_ratio, 4) + " : " + F(t[1].speed_ratio, 4) + " : " + F(t[2].speed_ratio, 4));
+    r.set("speed",
+          F(t[0].speed_mm_s, 2) + " / " + F(t[1].speed_mm_s, 2) + " / " + F(t[2].speed_mm_s, 2));
+    r.set("time", F(f.t_enter_s, 1) + ".." + F(f.t_leave_s, 1));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+Row BuildNetwork(const std::string& path, const std::string& slug, const robot::Robot& robot,
+                 const ReportOptions& opt, const fs::path& dir,
+                 const std::function<void(const std::string&)>& say) {
+  Row row;
+  row.slug = slug;
+  row.file = path;
+  row.name = fs::path(path).stem().string();
+  fs::create_directory(dir);
+  data page;
+  page.set("file", Utf8(path));
+  page.set("robot", robot.name);
+  try {
+    say("reading");
+    study::Study study(path, robot);
+    const network::Route& route = study.route();
+    const network::Network& net = route.network();
+    row.name = net.name;
+    row.pipe = net.pipe.Describe();
+    row.fittings = std::to_string(net.fittings.size());
+    row.length = F(route.length(), 1) + " mm";
+    page.set("name", Utf8(net.name));
+    page.set("description", net.description);
+    page.set("pipe", row.pipe);
+    page.set("fittings", row.fittings);
+    page.set("length", row.length);
+    const kinematics::Timeline& tl = study.timeline();
+    // The network: info.json = `info NET --json`.
+    list fitting_rows;
+    for (const auto& g : route.fittings()) {
+      const network::Fitting& f = net.fittings[g.index];
+      data r;
+      r.set("index", std::to_string(g.index));
+      r.set("what", f.Describe());
+      r.set("dims", Dims(f));
+      r.set("length", F(g.s1 - g.s0, 2));
+      r.set("span", F(g.s0, 1) + ".." + F(g.s1, 1));
+      r.set("bore", F(route.joints()[g.index].bore_radius, 2) + "/" +
+                        F(route.joints()[g.index + 1].bore_radius, 2));
+      fitting_rows.push_back(r);
+    }
+    page.set("fitting_rows", fitting_rows);
+    list warnings;
+    for (const auto& w : net.warnings) warnings.push_back(w.ToString());
+    page.set("warnings", warnings);
+    WriteJsonFile(dir / "info.json", [&](JsonWriter& w) { records::WriteInfoJson(w, route); });
+    // Paths: the tables for the orientations asked and the worst of a 1° sweep; paths.json and
+    // paths.csv = `paths NET --mu all --json` / `--csv`.
+    say("paths");
+    page.set("body_speed", F(tl.body_speed_mm_s, 2) + " mm/s");
+    const records::Paths& sweep = study.Paths(kinematics::SweepAngles(1.0));
+    const records::Paths& asked = study.Paths(opt.mus);
+    list orientations;
+    for (const auto& op : asked.orientations) {
+      data o;
+      o.set("title", "μ = " + F(op.mu_deg, 0) + "°");
+      o.set("rows", SpeedRows(net, op));
+      orientations.push_back(o);
+    }
+    {
+      const auto& worst = sweep.orientations[sweep.worst];
+      data o;
+      o.set("title", "worst of the sweep: μ = " + F(worst.mu_deg, 0) +
+                         "° (largest track speed spread, in route[" +
+                         std::to_string(worst.widest_fitting) + "])");
+      o.set("rows", SpeedRows(net, worst));
+      orientations.push_back(o);
+    }
+    page.set("orientations", orientations);
+    WriteJsonFile(dir / "paths.json", [&](JsonWriter& w) { records::WritePathsJson(w, sweep); });
+    WriteTextFile(dir / "paths.csv", [&](std::ostream& os) {
+      records::WritePathsCsvHeader(os);
+      records::WritePathsCsv(os, sweep);
+    });
+    // The bore: bore.ply = `export NET --mesh bore.ply`.
+    say("mesh");
+    study.bore().Write((dir / "bore.ply").string());
+    // Verdicts: check.json = `check NET --json`.
+    say("check");
+    const std::vector<double> all = kinematics::SweepAngles(1.0);
+    const verdicts::CheckResult& res = study.Check(all, verdicts::kDefaultStepMm);
+    const records::CheckRun run{&route, &res,  robot.name, all.size(), verdicts::kDefaultStepMm,
+                                false,  "auto"};
+    WriteJsonFile(dir / "check.json", [&](JsonWriter& w) { records::WriteCheckJson(w, run); });
+    const bool failed = res.Failed(false);
+    int warns = 0;
+    const verdicts::Verdict* worst_v = nullptr;
+    list checks;
+    for (const auto& v : res.worst) {
+      warns += v.status == verdicts::Status::kWarn;
+      if (v.status != verdicts::Status::kPass &&
+          (!worst_v ||
+           (v.status == verdicts::Status::kFail && worst_v->status != verdicts::Status::kFail)))
+        worst_v = &v;
+      data r;
+      r.set("name", std::string(v.name()));
+      r.set("status", std::string(verdicts::ToString(v.status)));
+      r.set("margin", F(v.margin, v.unit == "deg" ? 3 : 2) + " " + v.unit);
+      r.set("mu", F(v.mu_deg, 0) + "°");
+      r.set("module", v.module >= 0 ? TrackName(v.module) : "-");
+      r.set("where", v.index >= 0 ? "route[" + std::to_string(v.index) + "] " + v.type +
+                                        ", s = " + F(v.s_mm, 0) + " mm"
+                                  : "-");
+      r.set("message", v.message);
+      checks.push_back(r);
+    }
+    page.set("checks", checks);
+    row.failed = failed;
+    row.verdict = failed ? "FAIL" : (warns ? "PASS (warnings)" : "PASS");
+    row.verdict_class = failed ? "fail" : (warns ? "warn" : "pass");
+    if (worst_v)
+      row.worst = std::string(worst_v->name()) + " " +
+                  std::string(verdicts::ToString(worst_v->status)) + ", margin " +
+                  F(worst_v->margin, 2) + " " + worst_v->unit + " at route[" +
+                  std::to_string(worst_v->index) + "] " + worst_v->type +
+                  ", s = " + F(worst_v->s_mm, 0) + " mm, μ = " + F(worst_v->mu_deg, 0) + "°";
+    else
+      row.worst = "every verdict passes";
+    page.set("verdict", row.verdict);
+    page.set("verdict_class", failed ? "fail" : "pass");
+    page.set("verdict_text", failed ? "the robot does not get through: " + row.worst
+                                    : (warns ? "the robot gets through, with warnings: " + row.worst
+                                             : "the robot gets through in every orientation"));
+    // Pictures, from the study's results.
+    say("render");
+    render::RenderOptions ro;
+    ro.mu_deg = opt.render_mu_deg;
+    ro.frames = opt.frames;
+    ro.width = 960;
+    ro.height = 540;
+    ro.out_dir = dir.string();
+    const render::Scene scene = render::GatherScene(study, ro);
+    render::RenderNetwork(scene, ro);
+    // Drives under load: simulate.json = `simulate NET --mu R --compare --json`, and
+    // simulate_3ood.csv = `simulate NET --mu R --csv F`.
+    records::SimulateRun sims{&route, opt.render_mu_deg, 10, true, {}};
+    list drives;
+    for (const auto& [layout, sim] : scene.drives) {
+      sims.runs.push_back({layout, sim});
+      const auto& s = sim->summary;
+      data r;
+      r.set("drive", std::string(dynamics::ToString(layout)) +
+                         (layout == dynamics::Layout::kScheduled ? " (for μ 0)" : ""));
+      r.set("time",
+            s.completed ? F(s.traverse_time_s, 2) : "stalled after " + F(s.distance_mm, 0) + " mm");
+      r.set("lost", F(s.lost_mm, 2));
+      r.set("motor", F(s.energy.motor_j, 3));
+      r.set("slip", F(s.energy.slip_j, 3));
+      r.set("rolling", F(s.energy.rolling_j, 3));
+      r.set("balance", F(100 * s.energy.BalanceError(), 3) + " %");
+      r.set("margin", F(s.climb_margin, 3) + "×");
+      drives.push_back(r);
+      if (layout == dynamics::Layout::k3ood) {
+        row.traverse = s.completed ? F(s.traverse_time_s, 1) + " s" : "stalled";
+        WriteTextFile(dir / "simulate_3ood.csv",
+                      [&](std::ostream& os) { records::WriteSeriesCsv(os, *sim); });
+      }
+    }
+    WriteJsonFile(dir / "simulate.json",
+                  [&](JsonWriter& w) { records::WriteSimulateJson(w, sims); });
+    page.set("drives", drives);
+    page.set("render_mu", F(opt.render_mu_deg, 0));
+    list drive_charts;
+    for (const char* d : {"3ood", "cascade", "locked", "scheduled"})
+      for (const char* what : {"track_speeds_", "slip_"}) {
+        data c;
+        c.set("file", std::string(what) + d + ".png");
+        c.set("alt", std::string(what[0] == 't' ? "track speeds" : "slip") + ", " + d);
+        drive_charts.push_back(c);
+      }
+    page.set("drive_charts", drive_charts);
+    // Envelope: envelope.csv = `envelope NET --mu R --csv`.
+    WriteTextFile(dir / "envelope.csv", [&](std::ostream& os) {
+      records::WriteEnvelopeCsvHeader(os);
+      for (const auto& p : scene.envelope.poses)
+        records::WriteEnvelopeCsvRow(os, route, opt.render_mu_deg, p);
+    });
+    row.thumb = true;
+    list frames;
+    for (int k = 0; k < opt.frames; k += std::max(1, opt.frames / 6)) {
+      char name[48];
+      std::snprintf(name, sizeof name, "frames/frame_%03d.png", k);
+      frames.push_back(std::string(name));
+    }
+    page.set("frames", frames);
+    // The robot: robot.json = `robot show [--robot F]`.
+    WriteJsonFile(dir / "robot.json", [&](JsonWriter& w) { records::WriteRobotJson(w, robot); });
+    list robot_rows;
+    for (const auto& [key, src] : robot.sources) {
+      data r;
+      r.set("key", key);
+      r.set("value", records::RobotValueText(robot, key));
+      r.set("source", src);
+      robot_rows.push_back(r);
+    }
+    page.set("robot_rows", robot_rows);
+    // The paper's network, recognised by its route: its published numbers beside ours.
+    if (study.IsPaperNetwork()) page.set("paper", PaperComparison(study));
+  } catch (const InputError& e) {
+    row.invalid = true;
+    row.verdict = "INVALID";
+    row.verdict_class = "error";
+    row.worst = Utf8(e.what());
+    page.set("name", row.name);
+    page.set("error", row.worst);
+  } catch (const OutputError&) {
+    throw;  // the report as a whole cannot be written
+  } catch (const std::exception& e) {
+    // A bug or an exhausted resource: this network's error row and page, never a crash.
+    row.internal = true;
+    row.verdict = "ERROR";
+    row.verdict_class = "error";
+    row.worst = "internal error: " + Utf8(e.what());
+    page.set("name", row.name);
+    page.set("error", row.worst);
+  }
+  files::WriteFileAtomic((dir / "index.html").string(), Render(embedded::network_mustache(), page));
+  return row;
+}
+
+}  // namespace pipeclimb::report::detail

@@ -1,0 +1,74 @@
+// The paper's network: its published numbers (centreline, body speed, traverse time, Table I,
+// preload and the bend compressions) beside the ones the study computes, with the reason for
+// each difference.
+#include <algorithm>
+
+#include "report/internal.h"
+
+namespace pipeclimb::report::detail {
+
+using kainjow::mustache::data;
+using kainjow::mustache::list;
+
+data PaperComparison(study::Study& study) {
+  const network::Route& route = study.route();
+  const kinematics::Timeline& tl = study.timeline();
+  list rows;
+  auto add = [&](const std::string& what, const std::string& p, const std::string& o,
+                 const std::string& d, const std::string& why) {
+    data r;
+    r.set("what", what);
+    r.set("paper", p);
+    r.set("ours", o);
+    r.set("diff", d);
+    r.set("why", why);
+    rows.push_back(r);
+  };
+  add("centreline D_pipe", "3023.49 mm", F(route.length(), 2) + " mm",
+      F(route.length() - 3023.49, 2) + " mm", "the paper took π = 3.14");
+  add("body speed", "50.24 mm/s", F(tl.body_speed_mm_s, 2) + " mm/s",
+      F(tl.body_speed_mm_s - 50.24, 2) + " mm/s", "π = 3.14 in (P 8)");
+  add("traverse time", "60 s", F(tl.traverse_time_s, 2) + " s",
+      F(tl.traverse_time_s - 60, 2) + " s",
+      "the paper divides 3016.49 mm, neither D_pipe nor D_R, by 50.24 mm/s; our D_R = " +
+          F(tl.end_s_mm - tl.start_s_mm, 2) + " mm at " + F(tl.body_speed_mm_s, 2) + " mm/s is " +
+          F(tl.traverse_time_s, 2) + " s");
+  const double paper_speed[3][3] = {
+      {33.69, 58.51, 58.51}, {35.90, 64.57, 50.24}, {41.96, 66.78, 41.96}};
+  const std::vector<double> mus = {0, 30, 60};
+  const records::Paths& paths = study.Paths(mus);
+  for (int k = 0; k < 3; ++k) {
+    const auto& t = paths.orientations[k].fittings[1].tracks;
+    add("Table I speeds A / B / C, μ = " + F(mus[k], 0) + "°",
+        F(paper_speed[k][0], 2) + " / " + F(paper_speed[k][1], 2) + " / " + F(paper_speed[k][2], 2),
+        F(t[0].speed_mm_s, 2) + " / " + F(t[1].speed_mm_s, 2) + " / " + F(t[2].speed_mm_s, 2),
+        F(100 * (t[0].speed_mm_s / paper_speed[k][0] - 1), 2) + " %",
+        "the paper's speeds use π = 3.14 (× π/3.14 = +0.05 %)");
+  }
+  // Compressions from the suspension model: the middle of the first straight, and the middles
+  // of the two bends at the paper's three orientations.
+  const auto& g0 = route.fittings()[0];
+  const double preload =
+      study.Poses(0, {0.5 * (g0.s0 + g0.s1)}).poses.front().modules[0].MaxCompression();
+  double lo = 1e9, hi = -1e9;
+  for (int fit : {1, 3})
+    for (double mu : mus) {
+      const auto& g = route.fittings()[fit];
+      const mechanics::PoseState p = study.Poses(mu, {0.5 * (g.s0 + g.s1)}).poses.front();
+      for (const auto& m : p.modules) {
+        lo = std::min(lo, m.MaxCompression() - preload);
+        hi = std::max(hi, m.MaxCompression() - preload);
+      }
+    }
+  add("preload in the vertical straight", "1.25 mm", F(preload, 2) + " mm",
+      F(preload - 1.25, 2) + " mm", "the free radius is chosen from it (138.0 + 1.25 mm)");
+  add("compression increase in the bends", "+1.5 mm", "+" + F(lo, 2) + " to +" + F(hi, 2) + " mm",
+      F(lo - 1.5, 2) + " to " + F(hi - 1.5, 2) + " mm",
+      "rigid bars on a straight chord (ours) against the paper's independent roller wheels (MSC "
+      "Adams); middles of both bends, μ 0, 30, 60");
+  data paper;
+  paper.set("rows", rows);
+  return paper;
+}
+
+}  // namespace pipeclimb::report::detail

@@ -1,0 +1,294 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "kinematics/paths.h"
+#include "pcf/pcf.h"
+#include "support/test_networks.h"
+#include "verdicts/verdicts.h"
+
+using namespace pipeclimb;
+using namespace pipeclimb::mechanics;
+using namespace pipeclimb::verdicts;
+using network::Route;
+using network::Vec3;
+
+namespace {
+bool IsEccentric(const network::Fitting& f) {
+  const network::Reducer* r = f.get<network::Reducer>();
+  return r && r->eccentric;
+}
+
+Route Paper() {
+  return Route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+}
+
+// Independent exact wall distance in a torus: bisection on the tube's implicit function.
+double ExactTorusRay(const network::Segment& arc, const Vec3& a, const Vec3& u) {
+  auto inside = [&](double lam) {
+    Vec3 v = a + lam * u - arc.center;
+    Vec3 inplane = v - v.dot(arc.binormal) * arc.binormal;
+    double rho = inplane.norm() - arc.radius;
+    return rho * rho + std::pow(v.dot(arc.binormal), 2) < arc.r0 * arc.r0;
+  };
+  double lo = 0, hi = 2 * arc.r0;
+  REQUIRE(inside(lo));
+  REQUIRE_FALSE(inside(hi));
+  for (int i = 0; i < 200; ++i) {
+    double mid = 0.5 * (lo + hi);
+    (inside(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+}  // namespace
+
+TEST_CASE("The module QP: full contact, one roller, no contact, tilt", "[analysis]") {
+  const robot::Robot& r = robot::DefaultRobot();
+  // Straight pipe of the paper: every roller 138 mm out: preload 1.25 mm, three contacts.
+  ModuleState m = SolveModule(r, std::vector<double>{138, 138, 138});
+  CHECK(m.c_front == Approx(1.25).margin(1e-12));
+  CHECK(m.c_rear == Approx(1.25).margin(1e-12));
+  CHECK(m.contacts == 3);
+  CHECK(m.normal_n == Approx(2 * 15 * 1.25));
+  // Only the middle roller near the wall (an intrados): the bar stays parallel, one contact.
+  m = SolveModule(r, std::vector<double>{145, 137, 145});
+  CHECK(m.c_front == Approx(2.25));
+  CHECK(m.c_rear == Approx(2.25));
+  CHECK(m.contacts == 1);
+  CHECK(m.tilt_deg == Approx(0).margin(1e-12));
+  // Beyond reach: fully extended, no contact, the gap reported.
+  m = SolveModule(r, std::vector<double>{150, 141, 150});
+  CHECK(m.contacts == 0);
+  CHECK(m.normal_n == 0);
+  CHECK(m.gap_mm == Approx(141 - 139.25));
+  // Front roller pushed in by 6 mm more than the rear: the bar tilts through both end rollers.
+  m = SolveModule(r, std::vector<double>{138, 200, 132});
+  // c(x) linear through linkages at -50 and +50: c(-75) = 1.25 and c(75) = 7.25.
+  double slope = (7.25 - 1.25) / 150;
+  CHECK(m.c_front == Approx(1.25 + slope * 125).margin(1e-9));
+  CHECK(m.c_rear == Approx(1.25 + slope * 25).margin(1e-9));
+  CHECK(m.contacts == 2);
+  CHECK(m.tilt_deg == Approx(std::atan(slope) * 180 / M_PI));
+  // Over an opening every ray escapes.
+  const double inf = std::numeric_limits<double>::infinity();
+  m = SolveModule(r, std::vector<double>{inf, inf, inf});
+  CHECK(m.contacts == 0);
+  CHECK(std::isinf(m.gap_mm));
+}
+
+TEST_CASE("Paper network: 1.25 mm preload in the vertical straight, the sag in the horizontal",
+          "[analysis]") {
+  Route route = Paper();
+  const robot::Robot& r = robot::DefaultRobot();
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  PoseSolver solver(route, r, wall);
+  for (double mu : {0.0, 17.0, 30.0, 60.0}) {
+    PoseState p = solver.Solve(300, mu);  // vertical riser
+    CHECK(p.balanced);
+    for (const auto& m : p.modules) {
+      CHECK(m.c_front == Approx(1.25).margin(0.01));
+      CHECK(m.c_rear == Approx(1.25).margin(0.01));
+      CHECK(m.contacts == 3);
+    }
+    // Horizontal run (route[2], s 1208..1558): three linear springs at 120 degrees carry the
+    // weight with stiffness 1.5 K, K = 2 k per module: sag = m g / (1.5 K).
+    PoseState h = solver.Solve(1383, mu);
+    CHECK(h.balanced);
+    network::Pose pose = route.At(1383);
+    Vec3 delta = h.delta_e1 * pose.f.e1 + h.delta_e2 * pose.f.e2;
+    const double closed = r.mass_kg * units::kGravity / (1.5 * 2 * r.spring_rate_n_per_mm);
+    INFO("mu " << mu << " sag " << delta.norm() << " closed form " << closed);
+    CHECK(delta.norm() == Approx(closed).epsilon(0.01));
+    CHECK(delta.normalized().z() == Approx(-1).margin(1e-6));  // straight down
+  }
+}
+
+TEST_CASE("Bend compressions match exact torus geometry for the body offset", "[analysis]") {
+  Route route = Paper();
+  const robot::Robot& r = robot::DefaultRobot();
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  PoseSolver solver(route, r, wall);
+  for (double s : {879.0, 2216.0}) {  // the middles of the elbow and of the return
+    const network::Pose pose = route.At(s);
+    const network::Segment& arc = route.segments()[pose.segment];
+    REQUIRE(arc.kind == network::Segment::Kind::kArc);
+    for (double mu : {0.0, 30.0, 60.0}) {
+      PoseState p = solver.Solve(s, mu);
+      REQUIRE(p.balanced);
+      auto u = kinematics::ModuleDirections(pose.f, mu);
+      const Vec3 axis = pose.p + p.delta_e1 * pose.f.e1 + p.delta_e2 * pose.f.e2;
+      for (int i = 0; i < 3; ++i) {
+        const ModuleState& m = p.modules[i];
+        for (size_t k = 0; k < r.roller_offsets_mm.size(); ++k) {
+          const double x = r.roller_offsets_mm[k];
+          const double d = ExactTorusRay(arc, axis + x * pose.f.t, u[i]);
+          const double c_wall =
+              r.free_radius_mm - d;  // compression that puts the roller on the wall
+          INFO("s " << s << " mu " << mu << " module " << i << " roller " << x);
+          CHECK(m.wall_mm[k] == Approx(d).margin(1e-6));
+          CHECK(m.roller_c[k] >= c_wall - 1e-6);  // never through the wall
+          if (k == 0 || k + 1 == r.roller_offsets_mm.size()) {
+            // At the module ends: on the wall if in contact, else standing off it.
+            if (m.roller_c[k] - c_wall < 1e-6) CHECK(m.roller_c[k] == Approx(c_wall).margin(0.05));
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Analytic and mesh wall distances agree within the tessellation tolerance",
+          "[analysis]") {
+  Route route = Paper();
+  const double tol = 0.2;
+  geometry::Bore bore(route, {tol});
+  WallModel analytic(route, nullptr, WallMode::kAuto);
+  WallModel mesh(route, &bore, WallMode::kMesh);
+  int n = 0;
+  for (double s = 80; s < route.length() - 80; s += 37.1) {  // rollers stay on the route
+    network::Pose pose = route.At(s);
+    for (double x : {-75.0, 0.0, 75.0})
+      for (int k = 0; k < 7; ++k) {
+        double a = 2 * M_PI * k / 7 + 0.3;
+        Vec3 dir = std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2;
+        Vec3 from =
+            pose.p + 1.5 * pose.f.e1 + x * pose.f.t;  // off the centre line, like a body offset
+        double da = analytic.Ray(from, dir, s + x), dm = mesh.Ray(from, dir, s + x);
+        INFO("s " << s << " x " << x << " angle " << a);
+        CHECK(std::abs(da - dm) <= tol);
+        ++n;
+        Vec3 q = from + 0.5 * da * dir;
+        CHECK(std::abs(analytic.Clearance(q, s + x) - mesh.Clearance(q, s + x)) <= tol);
+      }
+  }
+  CHECK(n > 1000);
+}
+
+TEST_CASE("Cascade climbing capacity is two thirds of the 3-OOD's for equal normal forces",
+          "[analysis]") {
+  PoseState p;
+  for (auto& m : p.modules) m.normal_n = 40;
+  TractionCapacity c = Capacity(robot::DefaultRobot(), p);
+  CHECK(c.cascade == Approx(2.0 / 3.0 * c.ood3));
+  CHECK(c.locked == Approx(c.ood3));
+  p.modules[1].normal_n = 0;  // an open differential passes no torque when one output spins
+  CHECK(Capacity(robot::DefaultRobot(), p).ood3 == 0);
+}
+
+TEST_CASE("Analytic reducers, run tees and caps agree with the mesh", "[analysis][wall]") {
+  // NPS 10 -> 8 concentric, 8 -> 10 eccentric (flat down, and with the PCF-style offset), an
+  // equal tee and a reducing tee followed on their runs.
+  Route route = pipeclimb::testing::BuildRoute(pipeclimb::testing::NetworkJson(R"([
+    {"type": "pipe", "length_mm": 600},
+    {"type": "reducer", "kind": "concentric", "to": {"nps": "8", "schedule": "40"}},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "reducer", "kind": "eccentric", "to": {"nps": "10", "schedule": "40"}, "flat": "-x"},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "tee", "branch_toward": "+y"},
+    {"type": "pipe", "length_mm": 500},
+    {"type": "tee", "branch_toward": [1, 1, 0], "branch": {"nps": "4", "schedule": "40"}},
+    {"type": "pipe", "length_mm": 400},
+    {"type": "reducer", "kind": "eccentric", "to": {"nps": "8", "schedule": "40"}, "flat": "+y", "offset_mm": 27},
+    {"type": "pipe", "length_mm": 600},
+    {"type": "cap"}])"));
+  const double tol = 0.2;
+  geometry::Bore bore(route, {tol});
+  REQUIRE_FALSE(WallModel::NeedsMesh(route, WallMode::kAuto));
+  WallModel analytic(route, nullptr, WallMode::kAuto);
+  WallModel mesh(route, &bore, WallMode::kMesh);
+  int n = 0, near_rim = 0, bad = 0, clear_checked = 0;
+  double worst = 0;
+  for (double s = 100; s < route.length() - 40; s += 13.7) {
+    network::Pose pose = route.At(s);
+    const int fi = route.segments()[route.SegmentAt(s)].fitting;
+    const auto& f = route.network().fittings[fi];
+    for (int k = 0; k < 24; ++k) {
+      double a = 2 * M_PI * k / 24 + 0.1;
+      for (double tilt : {0.0, 0.35}) {
+        Vec3 dir =
+            (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2 + tilt * pose.f.t).normalized();
+        Vec3 from = pose.p + 2.0 * pose.f.e2;
+        double da = analytic.Ray(from, dir, s), dm = mesh.Ray(from, dir, s);
+        ++n;
+        // The mesh's chords are within tol of the wall along its normal; along an oblique ray the
+        // gap grows as 1 / cos(incidence). The wall normal at the hit: radial from the branch axis
+        // on a branch's wall, else from the pipe axis. Rays that graze the rim of a branch
+        // opening may pass between the mesh's chords: counted apart.
+        Vec3 normal = Vec3::Zero();
+        bool rim = false, head = false;
+        if (std::isfinite(da)) {
+          const Vec3 hit = from + da * dir;
+          for (const auto& g : route.fittings()) {
+            const auto& tf = route.network().fittings[g.index];
+            const network::Tee* tee = tf.get<network::Tee>();
+            if (!tee) continue;
+            const Vec3 v = hit - g.tee_center;
+            const double along = v.dot(g.branch_dir);
+            const Vec3 radial = v - along * g.branch_dir;
+            const double r_run = route.joints()[g.index].bore_radius;
+            if (along > 0 && std::abs(radial.norm() - tee->branch.bore_radius_mm()) < 0.5 &&
+                along > 0.5 * r_run)
+              normal = radial.normalized();
+            const double run_h = v.dot(g.run_dir);
+            if (std::abs(radial.norm() - tee->branch.bore_radius_mm()) < 3 &&
+                std::abs(along - std::sqrt(std::max(0.0, r_run * r_run - run_h * run_h))) < 3)
+              rim = true;
+          }
+          const auto& cap = route.fittings().back();
+          const double rc = route.joints()[cap.index].bore_radius, Ac = 0.5 * rc;
+          const network::Joint& cj = route.joints()[cap.index];
+          const Vec3 head0 = cj.p + (route.network().fittings[cap.index].run_mm() - Ac) * cj.f.t;
+          const Vec3 vh = hit - head0;
+          const double hz = vh.dot(cj.f.t);
+          if (hz > 0 && normal.isZero()) {
+            normal = (hz / (Ac * Ac) * cj.f.t + (vh - hz * cj.f.t) / (rc * rc)).normalized();
+            head = true;
+          }
+          if (normal.isZero()) {
+            network::Pose hp = route.At(s);
+            Vec3 v = hit - hp.p;
+            normal = (v - v.dot(hp.f.t) * hp.f.t).normalized();
+          }
+        }
+        // On the cap's head two tessellations add up: the rings' chords and the profile's.
+        const double allowed = (head ? 1.5 : 1.0) * tol / std::max(std::abs(normal.dot(dir)), 0.05);
+        if (std::isfinite(da) != std::isfinite(dm) ||
+            (std::isfinite(da) && std::abs(da - dm) > allowed)) {
+          if (rim)
+            ++near_rim;
+          else {
+            ++bad;
+            worst = std::max(worst, std::abs(da - dm) / allowed);
+            WARN("ray s " << s << " fitting " << fi << " angle " << a << " tilt " << tilt
+                          << ": analytic " << da << " mesh " << dm << " allowed " << allowed);
+          }
+        }
+        if (!std::isfinite(da)) continue;
+        Vec3 q = from + 0.5 * da * dir;
+        const double ca = analytic.Clearance(q, s), cm = mesh.Clearance(q, s);
+        INFO("clearance at s " << s << " fitting " << fi << " (" << network::ToString(f.type())
+                               << ") angle " << a << " tilt " << tilt);
+        CHECK(ca <= cm + tol);  // never more clearance than there is
+        // Equal where the walls are exact (no eccentric reducer or cap head within reach, where
+        // the model takes a lower bound).
+        bool ecc_near = false;
+        for (const auto& g : route.fittings())
+          if ((IsEccentric(route.network().fittings[g.index]) ||
+               route.network().fittings[g.index].type() == network::FittingType::kCap) &&
+              s > g.s0 - 2 * route.joints()[g.index].bore_radius &&
+              s < g.s1 + 2 * route.joints()[g.index].bore_radius)
+            ecc_near = true;
+        if (!ecc_near && (f.type() == network::FittingType::kPipe ||
+                          (f.type() == network::FittingType::kReducer && !IsEccentric(f)))) {
+          CHECK(std::abs(ca - cm) <= tol);
+          ++clear_checked;
+        }
+      }
+    }
+  }
+  CHECK(bad == 0);
+  CHECK(worst <= 1.0);
+  CHECK(near_rim < n / 100);
+  CHECK(n > 5000);
+  CHECK(clear_checked > 1000);
+}

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# One computation, one encoding: every data file of a report page is byte for byte the output of
+# the command docs/formats.md names for it, on the same network with the same options.
+# Usage: report_records_test.sh BINARY SOURCE_DIR
+set -u
+source "$(dirname -- "${BASH_SOURCE[0]}")/../cli/lib.sh" "$@"
+
+NETS=(networks/mpc3-paper.json networks/tee-run-cap-nps10.json tests/pcf/tee-reducer.pcf)
+run report "${NETS[@]}" --out "$TMP/rep" --frames 2 --render-mu 30
+if [ "$RC" -gt 1 ]; then fail report_runs "$(rc_why 1); $(stderr_flat | cut -c1-300)"; finish; fi
+same() { # NAME FILE ARGS...: the file equals the command's standard output
+  local name=$1 file=$2; shift 2
+  run "$@"
+  if [ "$RC" -gt 1 ]; then fail "$name" "$(rc_why 0) for $*"
+  elif [ ! -f "$file" ]; then fail "$name" "$file is missing"
+  elif cmp -s "$OUT" "$file"; then ok "$name"
+  else fail "$name" "$file differs from \`pipeclimb $*\`: $(cmp "$OUT" "$file" | head -1)"; fi
+}
+for net in "${NETS[@]}"; do
+  slug=$(basename "$net"); slug=${slug%.*}
+  d="$TMP/rep/$slug"
+  same "$slug/info.json" "$d/info.json" info "$net" --json
+  same "$slug/paths.json" "$d/paths.json" paths "$net" --mu all --json
+  same "$slug/paths.csv" "$d/paths.csv" paths "$net" --mu all --csv
+  same "$slug/check.json" "$d/check.json" check "$net" --json
+  same "$slug/simulate.json" "$d/simulate.json" simulate "$net" --mu 30 --compare --json
+  same "$slug/envelope.csv" "$d/envelope.csv" envelope "$net" --mu 30 --csv
+  same "$slug/robot.json" "$d/robot.json" robot show
+  run simulate "$net" --mu 30 --csv "$TMP/series.csv"
+  if [ "$RC" -le 1 ] && cmp -s "$TMP/series.csv" "$d/simulate_3ood.csv"; then ok "$slug/simulate_3ood.csv"
+  else fail "$slug/simulate_3ood.csv" "differs from \`pipeclimb simulate $net --mu 30 --csv F\`"; fi
+  run export "$net" --mesh "$TMP/bore.ply"
+  if [ "$RC" -eq 0 ] && cmp -s "$TMP/bore.ply" "$d/bore.ply"; then ok "$slug/bore.ply"
+  else fail "$slug/bore.ply" "differs from \`pipeclimb export $net --mesh F.ply\`"; fi
+done
+# The paper's comparison is chosen by the route, not the file name: a copy under another name.
+cp "$SRC/networks/mpc3-paper.json" "$TMP/renamed-copy.json"
+run report "$TMP/renamed-copy.json" --out "$TMP/rep2" --frames 2
+if grep -q "The paper's numbers beside ours" "$TMP/rep2/renamed-copy/index.html" && \
+   ! grep -q "The paper's numbers beside ours" "$TMP/rep/tee-run-cap-nps10/index.html"; then ok paper_section_by_route
+else fail paper_section_by_route "the copy has no paper section, or another network has one"; fi
+finish
