@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/errors.h"
 #include "network/route.h"
 #include "network/spec.h"
 

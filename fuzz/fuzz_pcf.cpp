@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/errors.h"
 #include "network/route.h"
 #include "pcf/pcf.h"
 

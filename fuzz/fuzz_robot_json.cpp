@@ -2,6 +2,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/errors.h"
 #include "robot/robot.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
