@@ -1,9 +1,18 @@
+# Two programs from one main.cpp: pipeclimb (every command; `render` and `report` forwarded) and
+# pipeclimb-pictures (everything, with the drawing layers), so that the commands that do not draw
+# start without loading OpenCV and OSMesa (docs/design.md).
 pipeclimb_library(cli
   SOURCES common.cpp options.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp
-          simulate.cpp render_cmd.cpp report_cmd.cpp import_cmd.cpp
-  DEPS core network pcf geometry robot kinematics mechanics dynamics verdicts records study render report
+          simulate.cpp import_cmd.cpp pictures.cpp
+  DEPS core network pcf geometry robot kinematics mechanics dynamics verdicts records study
   PUBLIC_LIBS CLI11::CLI11)
+target_compile_definitions(pc_cli PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")
 add_executable(pipeclimb main.cpp)
 target_compile_definitions(pipeclimb PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(pc_cli PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pipeclimb PRIVATE pc_cli)
+add_executable(pipeclimb-pictures main.cpp render_cmd.cpp report_cmd.cpp)
+target_compile_definitions(pipeclimb-pictures PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}"
+                                                      PIPECLIMB_PICTURES=1)
+target_link_libraries(pipeclimb-pictures PRIVATE pc_cli pc_render pc_report)
+# pipeclimb runs pipeclimb-pictures for render and report: build both whenever either is asked.
+add_dependencies(pipeclimb pipeclimb-pictures)

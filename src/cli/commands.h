@@ -16,8 +16,18 @@ void SetupRobot(CLI::App& app, Runner* run);
 void SetupCheck(CLI::App& app, Runner* run);
 void SetupEnvelope(CLI::App& app, Runner* run);
 void SetupSimulate(CLI::App& app, Runner* run);
+// The two commands that draw (OpenCV, OSMesa: some 250 shared libraries, a third of a second to
+// load) live in the program pipeclimb-pictures; pipeclimb forwards them to it, so every other
+// command starts in milliseconds (docs/design.md).
+inline constexpr const char* kRenderHelp =
+    "3-D overview, frames and a video of the traverse (OSMesa, offscreen), and charts (OpenCV)";
+inline constexpr const char* kReportHelp =
+    "Batch HTML report over networks: index.html and a page per network";
 void SetupRender(CLI::App& app, Runner* run);
 void SetupReport(CLI::App& app, Runner* run);
+/// In pipeclimb: runs pipeclimb-pictures (next to this program) with the same arguments.
+/// Returns only on failure (exit code 3, with the reason on stderr).
+int RunPictures(int argc, char** argv);
 void SetupImport(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

@@ -30,12 +30,13 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   study::Study study(opt.network, robot, opt.wall.ToStudy());
   CheckPoseWork(study, mus.size(), opt.step_mm);
   const network::Route& route = study.route();
-  const std::vector<double> stations = mechanics::Stations(route, robot, opt.step_mm);
+  const std::vector<double> display = mechanics::Stations(route, robot, opt.step_mm);
   // One orientation at a time, each pose streamed or folded into its ranges as it is solved:
-  // memory does not grow with the route.
+  // memory does not grow with the route. Only the poses within the robot's reach.
   if (opt.csv) {
     records::WriteEnvelopeCsvHeader(std::cout);
     for (double mu : mus) {
+      const auto stations = verdicts::ReachedStations(study.Traverse(mu), display);
       mechanics::ForEachPose(study.solver(), stations, mu, [&](const mechanics::PoseState& p) {
         records::WriteEnvelopeCsvRow(std::cout, route, mu, p);
       });
@@ -45,8 +46,9 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   }
   records::Envelope env(route, opt.step_mm);
   for (double mu : mus) {
-    env.BeginOrientation(mu);
-    mechanics::ForEachPose(study.solver(), stations, mu,
+    const verdicts::Traversal& t = study.Traverse(mu);
+    env.BeginOrientation(mu, t);
+    mechanics::ForEachPose(study.solver(), verdicts::ReachedStations(t, display), mu,
                            [&](const mechanics::PoseState& p) { env.Add(p); });
   }
   if (opt.json)
@@ -70,7 +72,9 @@ void SetupEnvelope(CLI::App& app, Runner* run) {
                   "Orientations in degrees, comma-separated, or \"all\"; default 0,30,60");
   sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
       ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
-  sub->add_option("--step-mm", opt->step_mm, "Body-centre station spacing, mm (default 5)")
+  sub->add_option("--step-mm", opt->step_mm,
+                  "Display spacing of the body-centre stations, mm (default 5); located contact "
+                  "changes and extremes are added")
       ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
   sub->add_flag("--csv", opt->csv, "CSV along s: one row per orientation, station and module");
   sub->add_flag("--json", opt->json, "JSON: min/max per fitting and over the route");

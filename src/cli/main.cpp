@@ -1,4 +1,5 @@
 #include <iostream>
+#include <string_view>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -10,11 +11,17 @@
 
 int main(int argc, char** argv) {
   using namespace pipeclimb::cli;
+#ifndef PIPECLIMB_PICTURES
+  // The commands that draw run in pipeclimb-pictures (commands.h).
+  if (argc >= 2 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "report"))
+    return RunPictures(argc, argv);
+#endif
   // Before any thread starts: SIGINT/SIGTERM/SIGHUP remove temporary outputs, then exit.
   pipeclimb::files::InstallSignalCleanup();
   CLI::App app{
       "pipeclimb: route geometry, track paths, clearance checks and reports for in-pipe "
       "climbing robots of the Modular Pipe Climber III kind."};
+  app.name("pipeclimb");
   app.set_version_flag("--version", std::string("pipeclimb ") + PIPECLIMB_VERSION);
   app.require_subcommand(0, 1);
   Runner run;
@@ -25,8 +32,14 @@ int main(int argc, char** argv) {
   SetupEnvelope(app, &run);
   SetupCheck(app, &run);
   SetupSimulate(app, &run);
+#ifdef PIPECLIMB_PICTURES
   SetupRender(app, &run);
   SetupReport(app, &run);
+#else
+  // Listed for --help; run by pipeclimb-pictures (forwarded above).
+  app.add_subcommand("render", kRenderHelp)->allow_extras();
+  app.add_subcommand("report", kReportHelp)->allow_extras();
+#endif
   SetupImport(app, &run);
   try {
     app.parse(argc, argv);

@@ -95,9 +95,7 @@ int RunRender(const RenderCmdOptions& opt) {
 
 void SetupRender(CLI::App& app, Runner* run) {
   auto opt = std::make_shared<RenderCmdOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "render",
-      "3-D overview, frames and a video of the traverse (OSMesa, offscreen), and charts (OpenCV)");
+  CLI::App* sub = app.add_subcommand("render", kRenderHelp);
   sub->add_option("network", opt->network, "Network file")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 30)")

@@ -55,8 +55,7 @@ int RunReport(const ReportCmdOptions& opt) {
 
 void SetupReport(CLI::App& app, Runner* run) {
   auto opt = std::make_shared<ReportCmdOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "report", "Batch HTML report over networks: index.html and a page per network");
+  CLI::App* sub = app.add_subcommand("report", kReportHelp);
   sub->add_option("networks", opt->networks, "Network files")->required();
   sub->add_option("--out", opt->out,
                   "Report folder (default out/report): missing, empty, or one pipeclimb wrote; "

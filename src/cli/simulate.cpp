@@ -74,6 +74,9 @@ int RunSimulate(const SimulateOptions& opt) {
     PrintJsonDocs(1, [&](JsonWriter& w, size_t) { records::WriteSimulateJson(w, run); });
   else
     records::WriteSimulateText(std::cout, run);
+  // Like a failed verdict: exit 1 when a drive does not get the robot through.
+  for (const auto& r : run.runs)
+    if (!r.result->summary.completed) return kCheckFailed;
   return kOk;
 }
 
@@ -84,7 +87,8 @@ void SetupSimulate(CLI::App& app, Runner* run) {
   CLI::App* sub = app.add_subcommand(
       "simulate",
       "Load-driven simulation: body speed, track speeds, slip, traction and normal "
-      "forces, motor torque and power; traverse time and the energy balance");
+      "forces, motor torque and power; traverse time and the energy balance; exit 1 when the "
+      "robot stalls or a verdict stops it");
   sub->add_option("network", opt->network, "Network file")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 0)")

@@ -25,9 +25,15 @@ struct Station {
 class Table {
  public:
   Table(const network::Route& route, const robot::Robot& robot, const mechanics::WallModel& wall,
-        double mu, double design_mu, double step) {
+        double mu, double design_mu, double step, double stop_s) {
     mechanics::PoseSolver solver(route, robot, wall);
-    auto stations = mechanics::Stations(route, robot, step);
+    std::vector<double> stations;
+    for (double s : mechanics::Stations(route, robot, step))
+      if (s < stop_s) stations.push_back(s);
+    // The last pose before the stop (the verdicts locate it to 0.01 mm).
+    if (!stations.empty() && std::isfinite(stop_s) && stop_s - 0.01 > stations.back())
+      stations.push_back(stop_s - 0.01);
+    if (stations.empty()) return;
     mechanics::OrientationEnvelope env = mechanics::ComputeEnvelope(solver, stations, mu);
     for (const auto& p : env.poses) {
       network::Pose pose = route.At(p.s);
@@ -100,7 +106,8 @@ double Energy::BalanceError() const {
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
                    const mechanics::WallModel& wall, double mu_deg, const SimOptions& opt) {
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
-  const Table table(route, robot, wall, mu_deg, opt.design_mu_deg, opt.station_step_mm);
+  const Table table(route, robot, wall, mu_deg, opt.design_mu_deg, opt.station_step_mm,
+                    opt.stop_s_mm);
   const double m = robot.mass_kg;
   const double rho = 0.5e-3 * robot.sprocket_diameter_mm;  // m
   const double I = robot.output_inertia_kg_m2;
@@ -175,6 +182,13 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   SimResult res;
   SimSummary& sum = res.summary;
   sum.kinematic_time_s = tl.traverse_time_s;
+  if (table.rows().size() < 2) {  // it cannot enter: no traverse, no traction figures
+    sum.stopped = true;
+    sum.stop_s_mm = tl.start_s_mm;
+    sum.stop_reason = opt.stop_reason;
+    sum.climb_margin = std::numeric_limits<double>::quiet_NaN();
+    return res;
+  }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(nx);
   x[0] = 1e-3 * tl.start_s_mm;
   // A running start: outputs at the nominal speed and the body moving at the no-slip speed, as
@@ -187,7 +201,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     x.tail(nq) =
         Fr.completeOrthogonalDecomposition().solve(Eigen::Vector3d::Constant(w_out) - omega_p);
   }
-  const double s_end = 1e-3 * tl.end_s_mm;
+  const bool stops = opt.stop_s_mm < tl.end_s_mm;
+  const double s_end = 1e-3 * (stops ? table.rows().back().s_mm : tl.end_s_mm);
   const double t_max = opt.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
   const double dt = opt.dt_s;
   Eval cur = eval(x);
@@ -304,12 +319,18 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       // The crossing time within the step.
       double frac = (s_end - s_old) / (x[0] - s_old);
       sum.traverse_time_s = t - dt + frac * step_h;
-      sum.completed = true;
+      sum.completed = !stops;
+      sum.stopped = stops;
       break;
     }
   }
-  if (!sum.completed) sum.traverse_time_s = t;
-  sum.distance_mm = 1e3 * x[0] - tl.start_s_mm;
+  if (!sum.completed && !sum.stopped) {
+    sum.traverse_time_s = t;
+    sum.stalled = true;
+  }
+  if (sum.stopped) sum.stop_reason = opt.stop_reason;
+  sum.stop_s_mm = sum.stopped ? opt.stop_s_mm : 1e3 * x[0];
+  sum.distance_mm = std::min(1e3 * x[0], sum.stop_s_mm) - tl.start_s_mm;
   for (int i = 0; i < 3; ++i) sum.rms_slip_mm_s[i] = 1e3 * std::sqrt(slip2[i] / std::max(t, 1e-12));
   // Static climbing margin of this layout along the route.
   sum.climb_margin = std::numeric_limits<double>::infinity();

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <array>
+#include <limits>
+#include <string>
 #include <vector>
 
 #include "dynamics/drive.h"
@@ -22,6 +24,10 @@ struct SimOptions {
   double station_step_mm = 5;    ///< spacing of the suspension poses the normal forces come from
   double time_limit_factor = 4;  ///< stop (stalled) after this many times the kinematic time
   bool record = true;
+  /// Where the verdicts stop the robot (check's reach for this orientation, docs/model.md §7):
+  /// the simulation ends there, and `stop_reason` (the failing check) says why. +inf: nowhere.
+  double stop_s_mm = std::numeric_limits<double>::infinity();
+  std::string stop_reason;
   /// The motor: a speed source at the robot's input_rpm (default), or the DC motor line
   /// tau = stall (1 - omega / no_load) with the motor's inertia (not for `scheduled`).
   bool dc_motor = false;
@@ -40,6 +46,10 @@ struct Energy {
 
 struct SimSummary {
   bool completed = false;       ///< reached the end of the traverse
+  bool stopped = false;         ///< ended where a verdict stops the robot (SimOptions::stop_s_mm)
+  bool stalled = false;         ///< ran out of time before either (the drive could not push on)
+  double stop_s_mm = 0;         ///< where it ended: the body centre's arc length
+  std::string stop_reason;      ///< the failing check when stopped
   double traverse_time_s = 0;   ///< time to the end (or the time limit)
   double kinematic_time_s = 0;  ///< the no-slip 3-OOD time of kinematics::MakeTimeline
   double distance_mm = 0;       ///< body-centre travel

@@ -23,30 +23,26 @@ std::vector<double> Stations(const network::Route& route, const robot::Robot& ro
   return s;
 }
 
-namespace {
-// Continuation: the pose at s starts from the body offset extrapolated from the last two.
-PoseState SolveNext(const PoseSolver& solver, double s, double mu_deg, const PoseState* last,
-                    const PoseState* before) {
-  double g1 = 0, g2 = 0;
+BodyDof Extrapolate(const PoseState* last, const PoseState* before, double s) {
   if (last && before && last->balanced && before->balanced && last->s > before->s) {
-    double w = (s - last->s) / (last->s - before->s);
-    g1 = last->delta_e1 + w * (last->delta_e1 - before->delta_e1);
-    g2 = last->delta_e2 + w * (last->delta_e2 - before->delta_e2);
-  } else if (last && last->balanced) {
-    g1 = last->delta_e1;
-    g2 = last->delta_e2;
+    // No further ahead than the last spacing: beyond it a straight line is no guess.
+    const double w = std::min(1.0, (s - last->s) / (last->s - before->s));
+    const BodyDof &p = last->dof, &q = before->dof;
+    return {p.delta_e1 + w * (p.delta_e1 - q.delta_e1), p.delta_e2 + w * (p.delta_e2 - q.delta_e2),
+            p.tilt_e1 + w * (p.tilt_e1 - q.tilt_e1), p.tilt_e2 + w * (p.tilt_e2 - q.tilt_e2)};
   }
-  return solver.Solve(s, mu_deg, g1, g2);
+  if (last && last->balanced) return last->dof;
+  return {};
 }
-}  // namespace
 
 void ForEachPose(const PoseSolver& solver, const std::vector<double>& stations, double mu_deg,
                  const std::function<void(const PoseState&)>& visit) {
   PoseState last, before;
+  SolverWarm warm;
   size_t n = 0;
   for (double s : stations) {
-    PoseState p =
-        SolveNext(solver, s, mu_deg, n >= 1 ? &last : nullptr, n >= 2 ? &before : nullptr);
+    PoseState p = solver.Solve(
+        s, mu_deg, Extrapolate(n >= 1 ? &last : nullptr, n >= 2 ? &before : nullptr, s), &warm);
     visit(p);
     before = std::move(last);
     last = std::move(p);

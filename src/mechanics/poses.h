@@ -19,6 +19,10 @@ struct OrientationEnvelope {
   std::vector<PoseState> poses;
 };
 
+/// The continuation guess at s: the body position extrapolated from the last two balanced poses
+/// (or the last one; or the centred, untilted body).
+BodyDof Extrapolate(const PoseState* last, const PoseState* before, double s);
+
 /// Visits the poses along the stations for one orientation in order, each solved from the body
 /// offset of the poses before it; only the last two are kept, so memory does not grow.
 void ForEachPose(const PoseSolver& solver, const std::vector<double>& stations, double mu_deg,

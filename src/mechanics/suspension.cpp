@@ -1,10 +1,14 @@
 #include "mechanics/suspension.h"
 
-#include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <span>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 
+#include "core/errors.h"
 #include "kinematics/paths.h"
 
 namespace pipeclimb::mechanics {
@@ -14,24 +18,82 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Constraint {
   double a_f, a_r, b;  // a_f c_f + a_r c_r >= b
 };
+
+// The least-norm nonnegative multipliers with sum_j lambda_j a_j = g over the active
+// constraints (the distribution of equally stiff contacts: least complementary energy). Dual:
+// lambda = max(0, A y) where y minimises 1/2 |max(0, A y)|^2 - g.y, a convex piecewise quadratic
+// in two variables: Newton with its exact Hessian on the positive set, a few steps.
+void LeastNormMultipliers(std::span<const Constraint> act, const Eigen::Vector2d& g,
+                          std::span<double> lambda) {
+  const size_t n = act.size();
+  for (size_t j = 0; j < n; ++j) lambda[j] = 0;
+  if (n == 0 || g.squaredNorm() == 0) return;
+  auto a = [&](size_t j) { return Eigen::Vector2d(act[j].a_f, act[j].a_r); };
+  auto solve = [&](const Eigen::Matrix2d& H, const Eigen::Vector2d& rhs) {
+    const double det = H.determinant(), scale = H.squaredNorm();
+    if (std::abs(det) > 1e-12 * scale) return Eigen::Vector2d(H.inverse() * rhs);
+    // Rank one (all active normals parallel): the pseudo-inverse.
+    const double tr = H.trace();
+    return Eigen::Vector2d(tr > 0 ? Eigen::Vector2d(H * rhs / (tr * tr)) : Eigen::Vector2d::Zero());
+  };
+  Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
+  for (size_t j = 0; j < n; ++j) H += a(j) * a(j).transpose();
+  Eigen::Vector2d y = solve(H, g);
+  auto phi = [&](const Eigen::Vector2d& v) {
+    double s = 0;
+    for (size_t j = 0; j < n; ++j) s += 0.5 * std::pow(std::max(0.0, a(j).dot(v)), 2);
+    return s - g.dot(v);
+  };
+  for (int it = 0; it < 30; ++it) {
+    Eigen::Vector2d grad = -g;
+    Eigen::Matrix2d Hp = Eigen::Matrix2d::Zero();
+    for (size_t j = 0; j < n; ++j) {
+      const double z = a(j).dot(y);
+      if (z > 0) {
+        grad += z * a(j);
+        Hp += a(j) * a(j).transpose();
+      }
+    }
+    if (grad.norm() <= 1e-13 * (1 + g.norm())) break;
+    if (Hp.squaredNorm() == 0) Hp = H;
+    const Eigen::Vector2d step = -solve(Hp, grad);
+    double t = 1;
+    const double f0 = phi(y);
+    while (t > 1e-8 && phi(y + t * step) > f0 - 1e-4 * t * std::abs(grad.dot(step))) t *= 0.5;
+    y += t * step;
+  }
+  for (size_t j = 0; j < n; ++j) lambda[j] = std::max(0.0, a(j).dot(y));
+}
 }  // namespace
 
-ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_mm) {
+ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_mm,
+                        std::span<const RimProbe> rims) {
   const double xf = robot.linkage_offsets_mm[1], xr = robot.linkage_offsets_mm[0];
   const double span = xf - xr;
   const auto& rollers = robot.roller_offsets_mm;
-  constexpr size_t kMax = 2 + 16;  // robot files allow at most 16 rollers
+  PC_DEMAND(rollers.size() <= static_cast<size_t>(kMaxRollers), "at most 16 rollers");
+  PC_DEMAND(rims.size() <= static_cast<size_t>(ModuleState::kMaxRims), "at most 4 rim probes");
+  constexpr size_t kMax = 2 + kMaxRollers + ModuleState::kMaxRims;
   std::array<Constraint, kMax> cons_store;
-  std::array<double, 16> need;
+  std::array<int, kMax> roller_of;  // constraint -> roller (-1, -2: front, rear stop)
+  std::array<double, kMaxRollers> need;
   size_t nc = 0;
-  cons_store[nc++] = {1, 0, 0};  // extension stops
-  cons_store[nc++] = {0, 1, 0};
+  cons_store[nc] = {1, 0, 0};  // extension stops
+  roller_of[nc++] = -1;
+  cons_store[nc] = {0, 1, 0};
+  roller_of[nc++] = -2;
   for (size_t k = 0; k < rollers.size(); ++k) {
     need[k] = -kInf;
     if (!std::isfinite(wall_mm[k])) continue;
     need[k] = robot.free_radius_mm - wall_mm[k];
     double wf = (rollers[k] - xr) / span, wr = (xf - rollers[k]) / span;
-    cons_store[nc++] = {wf, wr, need[k]};
+    cons_store[nc] = {wf, wr, need[k]};
+    roller_of[nc++] = static_cast<int>(k);
+  }
+  for (size_t j = 0; j < rims.size(); ++j) {  // rim probes: constraints 100 + j
+    const double x = rims[j].x_mm;
+    cons_store[nc] = {(x - xr) / span, (xf - x) / span, robot.free_radius_mm - rims[j].wall_mm};
+    roller_of[nc++] = 100 + static_cast<int>(j);
   }
   const auto cons = std::span<const Constraint>(cons_store.data(), nc);
   auto feasible = [&](double cf, double cr) {
@@ -56,7 +118,7 @@ ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_
     double n2 = c.a_f * c.a_f + c.a_r * c.a_r;
     consider(c.b * c.a_f / n2, c.b * c.a_r / n2);
   }
-  for (size_t i = 0; i < cons.size(); ++i)
+  for (size_t i = 0; i < cons.size() && best > 0; ++i)
     for (size_t j = i + 1; j < cons.size(); ++j) {
       double det = cons[i].a_f * cons[j].a_r - cons[i].a_r * cons[j].a_f;
       if (std::abs(det) < 1e-12) continue;
@@ -70,20 +132,57 @@ ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_
   m.c_front = best_f;
   m.c_rear = best_r;
   m.tilt_deg = units::Deg(std::atan(std::abs(best_f - best_r) / span));
-  m.normal_n = robot.spring_rate_n_per_mm * (best_f + best_r);
   m.rollers = static_cast<int>(rollers.size());
   m.gap_mm = kInf;
-  for (size_t k = 0; k < rollers.size(); ++k) {
-    double wf = (rollers[k] - xr) / span, wr = (xf - rollers[k]) / span;
-    double c = wf * best_f + wr * best_r;
-    m.wall_mm[k] = wall_mm[k];
-    m.roller_c[k] = c;
-    if (!std::isfinite(wall_mm[k])) continue;
-    double gap = c - need[k];  // >= 0: how far the roller stands off the wall
-    if (gap < 1e-6)
-      ++m.contacts;
+  // KKT: k c = sum_j lambda_j a_j over the active constraints (rollers on the wall, linkages on
+  // their extension stops), lambda >= 0.
+  const double k = robot.spring_rate_n_per_mm;
+  std::array<Constraint, kMax> act_store;
+  std::array<int, kMax> act_of;
+  size_t na = 0;
+  for (size_t j = 0; j < nc; ++j) {
+    const Constraint& c = cons[j];
+    if (c.a_f * best_f + c.a_r * best_r - c.b <= 1e-9 * (1 + std::abs(c.b))) {
+      act_store[na] = c;
+      act_of[na++] = roller_of[j];
+    }
+  }
+  std::array<double, kMax> lambda{};
+  LeastNormMultipliers(std::span<const Constraint>(act_store.data(), na),
+                       Eigen::Vector2d(k * best_f, k * best_r), lambda);
+  for (size_t j = 0; j < na; ++j) {
+    if (act_of[j] == -1)
+      m.stop_front_n = lambda[j];
+    else if (act_of[j] == -2)
+      m.stop_rear_n = lambda[j];
+    else if (act_of[j] >= 100)
+      m.rim_n[act_of[j] - 100] = lambda[j];
     else
+      m.roller_n[act_of[j]] = lambda[j];
+  }
+  m.rims = static_cast<int>(rims.size());
+  for (size_t j = 0; j < rims.size(); ++j) {
+    const double x = rims[j].x_mm;
+    const double c = ((x - xr) * best_f + (xf - x) * best_r) / span;
+    m.rim_x[j] = x;
+    m.rim_wall_mm[j] = rims[j].wall_mm;
+    m.normal_n += m.rim_n[j];
+    if (c - (robot.free_radius_mm - rims[j].wall_mm) < 1e-6) ++m.rim_contacts;
+  }
+  for (size_t r = 0; r < rollers.size(); ++r) {
+    double wf = (rollers[r] - xr) / span, wr = (xf - rollers[r]) / span;
+    double c = wf * best_f + wr * best_r;
+    m.wall_mm[r] = wall_mm[r];
+    m.roller_c[r] = c;
+    m.normal_n += m.roller_n[r];
+    if (!std::isfinite(wall_mm[r])) continue;
+    double gap = c - need[r];  // >= 0: how far the roller stands off the wall
+    if (gap < 1e-6) {
+      ++m.contacts;
+      m.touching |= 1u << r;
+    } else {
       m.gap_mm = std::min(m.gap_mm, gap);
+    }
   }
   if (m.contacts > 0) m.gap_mm = 0;
   return m;
@@ -93,105 +192,323 @@ PoseSolver::PoseSolver(const network::Route& route, const robot::Robot& robot,
                        const WallModel& wall)
     : route_(route), robot_(robot), wall_(wall) {}
 
-std::array<ModuleState, 3> PoseSolver::ModulesAt(const network::Pose& pose, double mu_deg,
-                                                 double d1, double d2) const {
-  return ModulesAlong(pose, kinematics::ModuleDirections(pose.f, mu_deg), d1, d2);
-}
+struct PoseSolver::Eval {
+  network::Frame body;
+  Vec3 center = Vec3::Zero();
+  std::array<Vec3, 3> u{};
+  std::array<ModuleState, 3> mods;
+  Eigen::Vector4d r = Eigen::Vector4d::Zero();  // F.e1', F.e2' (N), M.e1', M.e2' (N mm)
+};
 
-std::array<ModuleState, 3> PoseSolver::ModulesAlong(const network::Pose& pose,
-                                                    const std::array<Vec3, 3>& u, double d1,
-                                                    double d2) const {
-  const Vec3 axis = pose.p + d1 * pose.f.e1 + d2 * pose.f.e2;
-  std::array<ModuleState, 3> out;
-  std::array<double, 16> wall_store;
-  const std::span<double> wall(wall_store.data(), robot_.roller_offsets_mm.size());
-  for (int i = 0; i < 3; ++i) {
-    for (size_t k = 0; k < wall.size(); ++k) {
-      const double x = robot_.roller_offsets_mm[k];
-      wall[k] = wall_.Ray(axis + x * pose.f.t, u[i], pose.s + x);
-    }
-    out[i] = SolveModule(robot_, wall);
+namespace {
+using Vec4 = Eigen::Vector4d;
+// Unknowns scaled to mm: the tilts times a lever of 100 mm; residuals to N: moments over it.
+constexpr double kLever = 100;
+Vec4 ToQ(const BodyDof& d) {
+  return {d.delta_e1, d.delta_e2, kLever * d.tilt_e1, kLever * d.tilt_e2};
+}
+BodyDof ToDof(const Vec4& q) { return {q[0], q[1], q[2] / kLever, q[3] / kLever}; }
+Vec4 Scaled(const Vec4& r) { return {r[0], r[1], r[2] / kLever, r[3] / kLever}; }
+bool Converged(const Vec4& r) {
+  return std::abs(r[0]) <= kForceTolN && std::abs(r[1]) <= kForceTolN &&
+         std::abs(r[2]) <= kMomentTolNmm && std::abs(r[3]) <= kMomentTolNmm;
+}
+}  // namespace
+
+std::atomic<long> g_evals{0}, g_jac{0};
+struct Dump { ~Dump() { if (std::getenv("PC_DEBUG_POSES")) fprintf(stderr, "evals %ld jac %ld\n", g_evals.load(), g_jac.load()); } } g_dump;
+PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, double mu_deg,
+                                      const BodyDof& dof) const {
+  ++g_evals;
+  Eval e;
+  const network::Frame& f = pose.f;
+  // The body frame: the route frame turned about omega = tilt_e1 e2 - tilt_e2 e1, which takes t
+  // towards t + tilt_e1 e1 + tilt_e2 e2.
+  const Vec3 omega = dof.tilt_e1 * f.e2 - dof.tilt_e2 * f.e1;
+  const double angle = omega.norm();
+  if (angle > 0) {
+    const Eigen::AngleAxisd rot(angle, omega / angle);
+    e.body.t = rot * f.t;
+    e.body.e1 = rot * f.e1;
+    e.body.e2 = rot * f.e2;
+  } else {
+    e.body = f;
   }
-  return out;
+  e.center = pose.p + dof.delta_e1 * f.e1 + dof.delta_e2 * f.e2;
+  e.u = kinematics::ModuleDirections(e.body, mu_deg);
+  const Vec3& a = e.body.t;
+  Vec3 F = robot_.mass_kg * Vec3(0, 0, -units::kGravity), M = Vec3::Zero();
+  const auto& xs = robot_.roller_offsets_mm;
+  std::array<double, kMaxRollers> wall_store;
+  const std::span<double> wall(wall_store.data(), xs.size());
+  const double jump = 0.25 * pose.bore_radius;
+  for (int i = 0; i < 3; ++i) {
+    auto ray = [&](double x) { return wall_.Ray(e.center + x * a, e.u[i], pose.s + x); };
+    for (size_t k = 0; k < xs.size(); ++k) wall[k] = ray(xs[k]);
+    // Where the wall under the bar ends (an opening between two rollers: the distance jumps),
+    // the bar's edge meets the rim: bisect for the edge on the wall side.
+    std::array<RimProbe, ModuleState::kMaxRims> rim_store;
+    int nr = 0;
+    for (size_t k = 0; k + 1 < xs.size() && nr < ModuleState::kMaxRims; ++k) {
+      const double d0 = wall[k], d1 = wall[k + 1];
+      const bool f0 = std::isfinite(d0), f1 = std::isfinite(d1);
+      if (!f0 && !f1) continue;
+      if (f0 && f1 && std::abs(d1 - d0) <= jump) continue;
+      // The wall side is the nearer wall; walk from it towards the other roller.
+      const bool from0 = f0 && (!f1 || d0 < d1);
+      double on = from0 ? xs[k] : xs[k + 1], off = from0 ? xs[k + 1] : xs[k];
+      double d_on = from0 ? d0 : d1;
+      for (int it = 0; it < 40 && std::abs(off - on) > 1e-7; ++it) {
+        const double mid = 0.5 * (on + off), dm = ray(mid);
+        if (std::isfinite(dm) && std::abs(dm - d_on) <= jump) {
+          on = mid;
+          d_on = dm;
+        } else {
+          off = mid;
+        }
+      }
+      rim_store[nr++] = {on, d_on};
+    }
+    e.mods[i] = SolveModule(robot_, wall, std::span<const RimProbe>(rim_store.data(), nr));
+    // Each contact's wall force -N_k u_i acts on the line through it along u_i, which meets the
+    // body axis at x_k a: its moment about the centre is x_k a x (-N_k u_i).
+    double n = 0, nx = 0;
+    for (size_t k = 0; k < xs.size(); ++k) {
+      n += e.mods[i].roller_n[k];
+      nx += e.mods[i].roller_n[k] * xs[k];
+    }
+    for (int j = 0; j < e.mods[i].rims; ++j) {
+      n += e.mods[i].rim_n[j];
+      nx += e.mods[i].rim_n[j] * e.mods[i].rim_x[j];
+    }
+    F -= n * e.u[i];
+    M -= nx * a.cross(e.u[i]);
+  }
+  e.r = {F.dot(e.body.e1), F.dot(e.body.e2), M.dot(e.body.e1), M.dot(e.body.e2)};
+  return e;
 }
 
-PoseState PoseSolver::Solve(double s, double mu_deg, double guess_e1, double guess_e2) const {
+PoseState PoseSolver::Finish(const network::Pose& pose, double mu_deg, const Eval& e,
+                             bool balanced) const {
   PoseState st;
-  network::Pose pose = route_.At(s);
   st.s = pose.s;
   st.fitting = pose.fitting;
-  st.climb = pose.f.t.z();
-  const auto u_W = kinematics::ModuleDirections(pose.f, mu_deg);
-  Eigen::Vector2d u_F[3];
-  for (int i = 0; i < 3; ++i) u_F[i] = {u_W[i].dot(pose.f.e1), u_W[i].dot(pose.f.e2)};
-  // Gravity across the pipe, in the frame: the springs must carry m g_perp.
-  const Vec3 g_W(0, 0, -units::kGravity);
-  const Vec3 g_perp_W = g_W - g_W.dot(pose.f.t) * pose.f.t;
-  const Eigen::Vector2d weight_F =
-      robot_.mass_kg * Eigen::Vector2d(g_perp_W.dot(pose.f.e1), g_perp_W.dot(pose.f.e2));
-  const double K = 2 * robot_.spring_rate_n_per_mm;  // one module, both linkages
-  Eigen::Vector2d delta_F(guess_e1, guess_e2);
-  std::array<ModuleState, 3> mods;
-  auto residual = [&](const Eigen::Vector2d& dd, std::array<ModuleState, 3>& m) {
-    m = ModulesAlong(pose, u_W, dd.x(), dd.y());
-    Eigen::Vector2d f = -weight_F;
-    for (int i = 0; i < 3; ++i) f += m[i].normal_n * u_F[i];
-    return f;  // sum N_i u_i - m g_perp: zero at balance
-  };
-  Eigen::Vector2d f = residual(delta_F, mods);
-  const double tol = 1e-5 * (1 + robot_.mass_kg * units::kGravity);  // N
-  st.balanced = f.norm() < tol;
-  // Chord Newton with the stiffness of the modules in contact: d(sum N u)/d(delta) = sum K u u^T.
-  for (int it = 0; it < 60 && !st.balanced; ++it) {
-    Eigen::Matrix2d J = 1e-3 * K * Eigen::Matrix2d::Identity();
-    int touching = 0;
-    for (int i = 0; i < 3; ++i)
-      if (mods[i].contacts > 0) {
-        J += K * u_F[i] * u_F[i].transpose();
-        ++touching;
-      }
-    if (touching == 0) break;  // nothing touches the wall: nothing can hold the body
-    Eigen::Vector2d step = -J.ldlt().solve(f);
-    if (step.norm() > 5) step *= 5 / step.norm();
-    // Backtrack until the residual falls.
-    double t = 1;
-    std::array<ModuleState, 3> trial;
-    Eigen::Vector2d fn;
-    for (int b = 0; b < 8; ++b) {
-      fn = residual(delta_F + t * step, trial);
-      if (fn.norm() < f.norm()) break;
-      t *= 0.5;
-    }
-    delta_F += t * step;
-    mods = trial;
-    f = fn;
-    st.balanced = f.norm() < tol;
-    if (delta_F.norm() > robot_.free_radius_mm) break;  // no equilibrium: nothing holds the body
-  }
-  if (!st.balanced) {
-    // No equilibrium (a module over an opening, a bore out of reach): report the modules at the
-    // guessed offset rather than wherever the iteration wandered.
-    delta_F = Eigen::Vector2d(guess_e1, guess_e2);
-    mods = ModulesAlong(pose, u_W, delta_F.x(), delta_F.y());
-  }
-  st.delta_e1 = delta_F.x();
-  st.delta_e2 = delta_F.y();
-  st.modules = mods;
-  // Chassis: nonagon corners between the modules, at both ends and the middle.
-  const Vec3 p_axis_W = pose.p + delta_F.x() * pose.f.e1 + delta_F.y() * pose.f.e2;
-  double clear = std::numeric_limits<double>::infinity();
+  st.center_W = e.center;
+  st.body_W = e.body;
+  st.u_W = e.u;
+  st.modules = e.mods;
+  st.climb = e.body.t.z();
+  st.balanced = balanced;
+  st.force_residual_n = std::max(std::abs(e.r[0]), std::abs(e.r[1]));
+  st.moment_residual_nmm = std::max(std::abs(e.r[2]), std::abs(e.r[3]));
+  // The dof as the route frame sees it (recovered from the pose, not passed in).
+  const Vec3 d = e.center - pose.p;
+  st.dof.delta_e1 = st.delta_e1 = d.dot(pose.f.e1);
+  st.dof.delta_e2 = st.delta_e2 = d.dot(pose.f.e2);
+  const Vec3& a = e.body.t;
+  st.dof.tilt_e1 = std::atan2(a.dot(pose.f.e1), a.dot(pose.f.t));
+  st.dof.tilt_e2 = std::atan2(a.dot(pose.f.e2), a.dot(pose.f.t));
+  st.tilt_e1_deg = units::Deg(st.dof.tilt_e1);
+  st.tilt_e2_deg = units::Deg(st.dof.tilt_e2);
+  // Chassis: nonagon corners between the modules, at both ends and the middle, in the body frame.
+  double clear = kInf;
   const int sides = robot_.chassis_sides;
-  std::vector<Vec3> corner_W(sides);
   for (int j = 0; j < sides; ++j) {
-    double a = units::Rad(mu_deg + 60.0 + 360.0 * j / sides);
-    corner_W[j] =
-        robot_.chassis_circumradius_mm * (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2);
+    const double ang = units::Rad(mu_deg + 60.0 + 360.0 * j / sides);
+    const Vec3 corner =
+        robot_.chassis_circumradius_mm * (std::cos(ang) * e.body.e1 + std::sin(ang) * e.body.e2);
+    for (double x : {-0.5 * robot_.chassis_length_mm, 0.0, 0.5 * robot_.chassis_length_mm})
+      clear = std::min(clear, wall_.Clearance(e.center + x * a + corner, pose.s + x));
   }
-  for (double x : {-0.5 * robot_.chassis_length_mm, 0.0, 0.5 * robot_.chassis_length_mm})
-    for (int j = 0; j < sides; ++j)
-      clear = std::min(clear, wall_.Clearance(p_axis_W + x * pose.f.t + corner_W[j], pose.s + x));
   st.chassis_clearance_mm = clear;
   return st;
+}
+
+PoseState PoseSolver::At(double s, double mu_deg, const BodyDof& dof) const {
+  const network::Pose pose = route_.At(s);
+  const Eval e = Evaluate(pose, mu_deg, dof);
+  return Finish(pose, mu_deg, e, Converged(e.r));
+}
+
+PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, SolverWarm* warm,
+                            bool wide) const {
+  const network::Pose pose = route_.At(s);
+  // Beyond these the body has fallen: nothing holds it within the bore.
+  const double max_offset = pose.bore_radius, max_tilt = kLever * 0.5;
+  auto eval = [&](const Vec4& q) { return Evaluate(pose, mu_deg, ToDof(q)); };
+  auto jacobian = [&](const Vec4& q, const Eval& at) {
+    ++g_jac;
+    Eigen::Matrix4d J;
+    for (int j = 0; j < 4; ++j) {
+      Vec4 qh = q;
+      const double h = 1e-6 * (1 + std::abs(q[j]));
+      qh[j] += h;
+      J.col(j) = (Scaled(eval(qh).r) - Scaled(at.r)) / h;
+    }
+    return J;
+  };
+  // Damped Newton on the scaled residual, the Jacobian by forward differences, kept while it
+  // converges (a chord method along the traverse), recomputed when it does not.
+  Vec4 q_end = Vec4::Zero();  // where the last successful newton() converged
+  Eigen::Matrix4d j_end = Eigen::Matrix4d::Zero();
+  bool neutral_seen = false;
+  auto newton = [&](Vec4 q, Eigen::Matrix4d J, bool need_j, Eval* out) {
+    Eval e = eval(q);
+    double norm = Scaled(e.r).norm();
+    bool j_here = false;  // J was computed at this q
+    for (int it = 0; it < 40; ++it) {
+      if (Converged(e.r)) {
+        *out = std::move(e);
+        q_end = q;
+        j_end = J;
+        if (warm) {
+          warm->jacobian = J;
+          warm->valid = true;
+        }
+        return true;
+      }
+      if (need_j) {
+        J = jacobian(q, e);
+        j_here = true;
+        need_j = false;
+      }
+      const Vec4 rs = Scaled(e.r);
+      Eigen::FullPivLU<Eigen::Matrix4d> lu(J);
+      Vec4 dq;
+      bool neutral = false;
+      if (lu.rank() == 4 && lu.rcond() > 1e-7) {
+        dq = -lu.solve(rs);
+      } else {
+        // Directions nothing resists (two modules each on one middle roller give no moment
+        // about one axis): the least-squares step, and along the null directions towards the
+        // centred, untilted body, so that of a family of equilibria the least tilted is taken
+        // (docs/model.md §6), whatever the guess.
+        const Eigen::JacobiSVD<Eigen::Matrix4d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        const Vec4 sv = svd.singularValues();
+        dq.setZero();
+        for (int i = 0; i < 4; ++i) {
+          const Vec4 v = svd.matrixV().col(i);
+          if (sv[i] > 1e-6 * sv[0]) {
+            dq -= v * (svd.matrixU().col(i).dot(rs) / sv[i]);
+          } else {
+            dq -= v * v.dot(q);
+            neutral = true;
+            neutral_seen = true;
+          }
+        }
+      }
+      // At most a tenth of the bore per step.
+      const double cap = 0.1 * pose.bore_radius;
+      if (dq.norm() > cap) dq *= cap / dq.norm();
+      double t = 1, tn = kInf;
+      Eval trial;
+      for (int b = 0; b < 12; ++b, t *= 0.5) {
+        trial = eval(q + t * dq);
+        tn = Scaled(trial.r).norm();
+        if (tn < (1 - 1e-4 * t) * norm || (neutral && tn <= norm * (1 + 1e-9) + 1e-12)) break;
+      }
+      if (!(tn < norm) && !(neutral && tn <= norm * (1 + 1e-9) + 1e-12)) {
+        if (!j_here) {  // a stale Jacobian: recompute it here and try again
+          need_j = true;
+          continue;
+        }
+        // Newton's direction does not descend (a kink of the contact set): Levenberg-Marquardt
+        // steps, more and more damped towards the steepest descent of |r|^2.
+        const Eigen::Matrix4d JtJ = J.transpose() * J;
+        const Vec4 g = J.transpose() * rs;
+        double lam = 1e-4 * (1 + JtJ.trace());
+        bool found = false;
+        for (int m = 0; m < 8 && !found; ++m, lam *= 10) {
+          Vec4 d = -(JtJ + lam * Eigen::Matrix4d::Identity()).ldlt().solve(g);
+          if (d.norm() > cap) d *= cap / d.norm();
+          trial = eval(q + d);
+          tn = Scaled(trial.r).norm();
+          if (tn < norm) {
+            found = true;
+            dq = d;
+            t = 1;
+          }
+        }
+        if (!found) return false;  // stuck: no equilibrium from here
+      }
+      // Broyden's update keeps the Jacobian (superlinear along the traverse); recompute it when
+      // progress slows.
+      const Vec4 step = t * dq, dr = Scaled(trial.r) - rs;
+      const double ss = step.squaredNorm();
+      if (ss > 0) J += (dr - J * step) * step.transpose() / ss;
+      need_j = tn > 0.5 * norm;
+      j_here = false;
+      q += step;
+      e = std::move(trial);
+      norm = tn;
+      if (std::hypot(q[0], q[1]) > max_offset || std::hypot(q[2], q[3]) > max_tilt) return false;
+    }
+    return false;
+  };
+  const long ev0 = g_evals.load();
+  Eval e;
+  const Vec4 q0 = ToQ(guess);
+  bool ok = false;
+  if (warm && warm->valid) ok = newton(q0, warm->jacobian, false, &e);
+  if (!ok) ok = newton(q0, Eigen::Matrix4d::Zero(), true, &e);
+  if (!ok && q0.norm() > 0) ok = newton(Vec4::Zero(), Eigen::Matrix4d::Zero(), true, &e);
+  // Before concluding that nothing holds the body: starts spread over offsets up to a tenth of
+  // the bore and tilts up to 3 degrees around the guess (a fixed sequence: the same answer every
+  // run); of the equilibria found, the nearest to the guess (where the body moves to).
+  if (!ok && wide) {
+    double best = kInf;
+    for (int k = 0; k < 24; ++k) {
+      const double a1 = std::sin(1.7 * k + 0.3), a2 = std::cos(2.3 * k + 0.1);
+      const double b1 = std::sin(3.1 * k + 0.7), b2 = std::cos(1.3 * k + 0.9);
+      const double r = 0.1 * pose.bore_radius * (k + 1) / 24.0;
+      const double tl = kLever * units::Rad(3.0) * (k + 1) / 24.0;
+      const Vec4 start = q0 + Vec4(r * a1, r * a2, tl * b1, tl * b2);
+      Eval found;
+      if (newton(start, Eigen::Matrix4d::Zero(), true, &found) && (q_end - q0).norm() < best) {
+        best = (q_end - q0).norm();
+        e = std::move(found);
+        ok = true;
+      }
+    }
+  }
+  // Of a family of equilibria (directions nothing resists), the least tilted: wherever the
+  // guess put the body along them, project it onto the family's member nearest the centred,
+  // untilted body and balance again (a few passes, each with a fresh Jacobian).
+  if (ok) {
+    // A bar resists the body's tilt about the axis a x u_i only when it rests on two supports or
+    // on a stop; with fewer than two such bars some tilt is unresisted.
+    int resisting = 0;
+    for (const ModuleState& m : e.mods)
+      resisting += m.Supports() >= 2 || m.stop_front_n > 0 || m.stop_rear_n > 0;
+    const bool suspect = neutral_seen || resisting < 2;
+    bool neutral = false;
+    for (int pass = 0; pass < 4 && suspect; ++pass) {
+      const Eigen::Matrix4d Jf = jacobian(q_end, e);
+      const Eigen::JacobiSVD<Eigen::Matrix4d> svd(Jf, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Vec4 sv = svd.singularValues();
+      Vec4 dq = Vec4::Zero();
+      neutral = false;
+      for (int i = 0; i < 4; ++i)
+        if (!(sv[i] > 1e-6 * sv[0])) {
+          const Vec4 v = svd.matrixV().col(i);
+          dq -= v * v.dot(q_end);
+          neutral = true;
+        }
+      if (dq.norm() < 1e-9) break;
+      Eval moved;
+      const Vec4 from = q_end;
+      if (!newton(from + dq, Jf, false, &moved)) break;
+      e = std::move(moved);
+    }
+    if (warm) warm->neutral = neutral;
+  }
+  if (std::getenv("PC_DEBUG_SOLVE")) fprintf(stderr, "solve s=%.3f ok=%d evals=%ld\n", s, ok, g_evals.load() - ev0);
+  if (!ok) {
+    // No equilibrium: report the modules at the guessed position, where the robot arrived.
+    e = eval(q0);
+    if (warm) warm->valid = false;
+  }
+  return Finish(pose, mu_deg, e, ok);
 }
 
 }  // namespace pipeclimb::mechanics

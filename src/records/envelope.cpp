@@ -50,9 +50,12 @@ bool Envelope::Range::empty() const { return contacts_min == kNoStation; }
 Envelope::Envelope(const network::Route& route, double step_mm)
     : route_(route), step_mm_(step_mm) {}
 
-void Envelope::BeginOrientation(double mu_deg) {
+void Envelope::BeginOrientation(double mu_deg, const verdicts::Traversal& t) {
   Orientation o;
   o.mu_deg = mu_deg;
+  o.reach_mm = t.reach_s;
+  o.complete = t.complete;
+  if (t.failure_pose) o.stops = std::string(verdicts::ToString(t.failure));
   o.fittings.resize(route_.network().fittings.size());
   orientations_.push_back(std::move(o));
 }
@@ -69,7 +72,7 @@ void Envelope::WriteJson(JsonWriter& w) const {
   const network::Network& net = route_.network();
   w.BeginObject()
       .Field("file", net.file)
-      .Field("format", "pipeclimb-envelope/1")
+      .Field("format", "pipeclimb-envelope/2")
       .Field("name", net.name);
   w.Key("orientations").BeginArray();
   for (const auto& o : orientations_) {
@@ -80,9 +83,15 @@ void Envelope::WriteJson(JsonWriter& w) const {
       for (int i = 0; i < 3; ++i) RangeJson(w, o.fittings[f][i], i);
       w.EndArray().Field("type", network::ToString(net.fittings[f].type())).EndObject();
     }
-    w.EndArray().Field("mu_deg", o.mu_deg).Key("route").BeginArray();
+    w.EndArray().Field("complete", o.complete).Field("mu_deg", o.mu_deg);
+    w.Field("reach_mm", Round(o.reach_mm, 2)).Key("route").BeginArray();
     for (int i = 0; i < 3; ++i) RangeJson(w, o.route[i], i);
-    w.EndArray().EndObject();
+    w.EndArray().Key("stops");
+    if (o.stops.empty())
+      w.Null();
+    else
+      w.Value(o.stops);
+    w.EndObject();
   }
   w.EndArray().Field("step_mm", step_mm_).EndObject();
 }
@@ -92,7 +101,11 @@ void Envelope::WriteText(std::ostream& os) const {
   os << net.name << "  (" << net.file << ")\n";
   for (const auto& o : orientations_) {
     os << "\nmu = " << Fixed(o.mu_deg, 1)
-       << " deg (compression min..max over front and rear linkages)\n";
+       << " deg (compression min..max over front and rear linkages)";
+    if (!o.complete)
+      os << ": stops at s = " << Fixed(o.reach_mm, 2) << " mm (" << o.stops
+         << " fails; nothing beyond is shown)";
+    os << "\n";
     TextTable t({"#", "fitting", "module A", "module B", "module C"});
     for (size_t f = 0; f < o.fittings.size(); ++f) {
       if (o.fittings[f][0].empty()) continue;
@@ -106,7 +119,8 @@ void Envelope::WriteText(std::ostream& os) const {
 
 void WriteEnvelopeCsvHeader(std::ostream& os) {
   os << "mu_deg,s_mm,index,type,module,c_front_mm,c_rear_mm,tilt_deg,contacts,normal_n,"
-        "delta_e1_mm,delta_e2_mm,chassis_clearance_mm,balanced\n";
+        "delta_e1_mm,delta_e2_mm,tilt_e1_deg,tilt_e2_deg,stop_front_n,stop_rear_n,"
+        "chassis_clearance_mm\n";
 }
 
 void WriteEnvelopeCsvRow(std::ostream& os, const network::Route& route, double mu_deg,
@@ -117,8 +131,9 @@ void WriteEnvelopeCsvRow(std::ostream& os, const network::Route& route, double m
     os << mu_deg << "," << Fixed(p.s, 3) << "," << p.fitting << "," << type << "," << TrackLetter(i)
        << "," << Fixed(m.c_front, 4) << "," << Fixed(m.c_rear, 4) << "," << Fixed(m.tilt_deg, 4)
        << "," << m.contacts << "," << Fixed(m.normal_n, 3) << "," << Fixed(p.delta_e1, 4) << ","
-       << Fixed(p.delta_e2, 4) << "," << Fixed(p.chassis_clearance_mm, 3) << ","
-       << (p.balanced ? 1 : 0) << "\n";
+       << Fixed(p.delta_e2, 4) << "," << Fixed(p.tilt_e1_deg, 4) << "," << Fixed(p.tilt_e2_deg, 4)
+       << "," << Fixed(m.stop_front_n, 3) << "," << Fixed(m.stop_rear_n, 3) << ","
+       << Fixed(p.chassis_clearance_mm, 3) << "\n";
   }
 }
 

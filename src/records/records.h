@@ -21,6 +21,7 @@
 #include "network/route.h"
 #include "pcf/pcf.h"
 #include "robot/robot.h"
+#include "verdicts/traverse.h"
 #include "verdicts/verdicts.h"
 
 namespace pipeclimb::records {
@@ -53,12 +54,13 @@ void WritePathsText(std::ostream& os, const Paths& p);
 // -------------------------------------------------------------------------------------
 
 /// The envelope of one route: per orientation, per fitting and over the route, the range of each
-/// module's compression, tilt, contacts and normal force.
+/// module's compression, tilt, contacts and normal force, within the robot's reach.
 class Envelope {
  public:
   Envelope(const network::Route& route, double step_mm);
-  /// Folds one orientation's poses in (call BeginOrientation first).
-  void BeginOrientation(double mu_deg);
+  /// Folds one orientation's poses in (call BeginOrientation first), those within the reach of
+  /// its traverse `t`.
+  void BeginOrientation(double mu_deg, const verdicts::Traversal& t);
   void Add(const mechanics::PoseState& pose);
   void WriteJson(JsonWriter& w) const;
   void WriteText(std::ostream& os) const;
@@ -74,6 +76,9 @@ class Envelope {
  private:
   struct Orientation {
     double mu_deg = 0;
+    double reach_mm = 0;
+    bool complete = false;
+    std::string stops;  ///< the first failure's check ("" when it gets through)
     std::vector<std::array<Range, 3>> fittings;
     std::array<Range, 3> route;
   };
@@ -100,6 +105,11 @@ struct CheckRun {
 };
 void WriteCheckJson(JsonWriter& w, const CheckRun& c);
 void WriteCheckText(std::ostream& os, const CheckRun& c);
+/// "PASS", "PARTIAL (2 warnings)", "FAIL": the text's first word.
+std::string CheckHeadline(const CheckRun& c);
+/// The answer a planner reads first, one line each: the rolls that pass and where to insert,
+/// where the others stop and why, what mu = 0 means. The text and the report print these.
+std::vector<std::string> CheckSummary(const CheckRun& c);
 
 // ---- simulate
 // -------------------------------------------------------------------------------------

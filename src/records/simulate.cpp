@@ -20,6 +20,7 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   else
     w.Key("climb_margin").Null();
   w.Field("completed", s.completed).Field("distance_mm", Round(s.distance_mm, 3));
+  w.Field("stalled", s.stalled);
   w.Key("energy")
       .BeginObject()
       .Field("balance_error", Round(s.energy.BalanceError(), 6))
@@ -37,7 +38,22 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
         .Field("max_slip_mm_s", Round(s.max_slip_mm_s[i], 5))
         .Field("rms_slip_mm_s", Round(s.rms_slip_mm_s[i], 5))
         .EndObject();
-  w.EndArray().Field("traverse_time_s", Round(s.traverse_time_s, 4)).EndObject();
+  w.EndArray();
+  w.Key("stopped_by");
+  if (s.stopped)
+    w.BeginObject()
+        .Field("check", s.stop_reason)
+        .Field("s_mm", Round(s.stop_s_mm, 2))
+        .EndObject();
+  else
+    w.Null();
+  // No traverse time for a robot that does not get through.
+  w.Key("traverse_time_s");
+  if (s.completed)
+    w.Value(Round(s.traverse_time_s, 4));
+  else
+    w.Null();
+  w.EndObject();
 }
 }  // namespace
 
@@ -55,7 +71,7 @@ void WriteSimulateJson(JsonWriter& w, const SimulateRun& s) {
   } else {
     w.Field("drive", dynamics::ToString(s.runs.front().layout));
   }
-  w.Field("dt_ms", s.dt_ms).Field("file", net.file).Field("format", "pipeclimb-simulate/1");
+  w.Field("dt_ms", s.dt_ms).Field("file", net.file).Field("format", "pipeclimb-simulate/2");
   w.Field("mu_deg", s.mu_deg).Field("name", net.name);
   if (!s.compare) {
     w.Key("summary");
@@ -77,8 +93,12 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
     t.Add(cells);
   };
   row("traverse time s", [](const auto& x) {
-    return x.completed ? Fixed(x.traverse_time_s, 3)
-                       : "stalled at " + Fixed(x.distance_mm, 0) + " mm";
+    if (x.completed) return Fixed(x.traverse_time_s, 3);
+    if (x.stopped)
+      return x.distance_mm <= 0 ? "cannot enter (" + x.stop_reason + " fails)"
+                                : "stops at s = " + Fixed(x.stop_s_mm, 1) + " mm (" +
+                                      x.stop_reason + " fails)";
+    return "stalled at s = " + Fixed(x.stop_s_mm, 1) + " mm";
   });
   row("kinematic time s", [](const auto& x) { return Fixed(x.kinematic_time_s, 3); });
   row("tracks ahead of body mm", [](const auto& x) { return Fixed(x.lost_mm, 2); });
@@ -91,8 +111,9 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
     row("rms / max slip " + TrackName(i) + " mm/s", [i](const auto& x) {
       return Fixed(x.rms_slip_mm_s[i], 3) + " / " + Fixed(x.max_slip_mm_s[i], 2);
     });
-  row("climb margin x",
-      [](const auto& x) { return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-"; });
+  row("climb margin x", [](const auto& x) {
+    return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-";
+  });
   t.Print(os);
 }
 

@@ -168,16 +168,17 @@ Mesh3 BoreMesh(const geometry::Bore& bore, bool cutaway) {
 std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& robot,
                                const mechanics::PoseState& st, double mu) {
   std::vector<Mesh3> out;
-  network::Pose pose = route.At(st.s);
-  const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
-  const Vec3 t = pose.f.t;
+  // The body where the equilibrium puts it: its centre and its (tilted) frame.
+  const network::Frame& body = st.body_W;
+  const Vec3 c = st.center_W;
+  const Vec3 t = body.t;
   Mesh3 chassis;
   chassis.rgba = {0.35f, 0.35f, 0.38f, 1};
   const int n = robot.chassis_sides;
   const double R = robot.chassis_circumradius_mm, L = 0.5 * robot.chassis_length_mm;
   for (int k = 0; k < n; ++k) {
     double a = units::Rad(mu + 60 + 360.0 * k / n);
-    Vec3 r = R * (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2);
+    Vec3 r = R * (std::cos(a) * body.e1 + std::sin(a) * body.e2);
     chassis.v.push_back(c - L * t + r);
     chassis.v.push_back(c + L * t + r);
   }
@@ -192,7 +193,7 @@ std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& 
     chassis.f.push_back({cf, 2 * k + 1, 2 * k1 + 1});
   }
   out.push_back(chassis);
-  auto u = kinematics::ModuleDirections(pose.f, mu);
+  const auto& u = st.u_W;
   const double xf = robot.linkage_offsets_mm[1], xr = robot.linkage_offsets_mm[0];
   const double half = 0.5 * robot.module_length_mm;
   for (int i = 0; i < 3; ++i) {
@@ -367,7 +368,7 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
         const mechanics::PoseState& st = sc.frames[k];
         const double s = st.s;
         network::Pose pose = route.At(s);
-        const Vec3 c = pose.p + st.delta_e1 * pose.f.e1 + st.delta_e2 * pose.f.e2;
+        const Vec3 c = st.center_W;
         Camera cam{c + 750 * ViewDirection(pose.f.t), c, Vec3::UnitZ(), 40};
         if (std::abs(ViewDirection(pose.f.t).dot(Vec3::UnitZ())) > 0.95) cam.up = Vec3::UnitX();
         std::vector<Mesh3> scene = {cut};

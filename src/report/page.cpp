@@ -151,44 +151,35 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
                                 false,  "auto"};
     WriteJsonFile(dir / "check.json", [&](JsonWriter& w) { records::WriteCheckJson(w, run); });
     const bool failed = res.Failed(false);
-    int warns = 0;
-    const verdicts::Verdict* worst_v = nullptr;
     list checks;
     for (const auto& v : res.worst) {
-      warns += v.status == verdicts::Status::kWarn;
-      if (v.status != verdicts::Status::kPass &&
-          (!worst_v ||
-           (v.status == verdicts::Status::kFail && worst_v->status != verdicts::Status::kFail)))
-        worst_v = &v;
       data r;
       r.set("name", std::string(v.name()));
       r.set("status", std::string(verdicts::ToString(v.status)));
-      r.set("margin", F(v.margin, v.unit == "deg" ? 3 : 2) + " " + v.unit);
-      r.set("mu", F(v.mu_deg, 0) + "°");
+      r.set("margin", std::isfinite(v.margin) ? F(v.margin, v.unit == "deg" ? 3 : 2) + " " + v.unit
+                                              : "-");
+      r.set("mu", v.status == verdicts::Status::kUnreached ? "-" : F(v.mu_deg, 0) + "°");
       r.set("module", v.module >= 0 ? TrackName(v.module) : "-");
       r.set("where", v.index >= 0 ? "route[" + std::to_string(v.index) + "] " + v.type +
-                                        ", s = " + F(v.s_mm, 0) + " mm"
+                                        ", s = " + F(v.s_mm, 2) + " mm"
                                   : "-");
       r.set("message", v.message);
       checks.push_back(r);
     }
     page.set("checks", checks);
+    // The same answer as `check`'s text, from the same writer.
+    const std::vector<std::string> summary = records::CheckSummary(run);
+    const std::string overall(res.Overall());
     row.failed = failed;
-    row.verdict = failed ? "FAIL" : (warns ? "PASS (warnings)" : "PASS");
-    row.verdict_class = failed ? "fail" : (warns ? "warn" : "pass");
-    if (worst_v)
-      row.worst = std::string(worst_v->name()) + " " +
-                  std::string(verdicts::ToString(worst_v->status)) + ", margin " +
-                  F(worst_v->margin, 2) + " " + worst_v->unit + " at route[" +
-                  std::to_string(worst_v->index) + "] " + worst_v->type +
-                  ", s = " + F(worst_v->s_mm, 0) + " mm, μ = " + F(worst_v->mu_deg, 0) + "°";
-    else
-      row.worst = "every verdict passes";
+    row.verdict = records::CheckHeadline(run);
+    row.verdict_class = overall == "pass" ? (res.Warnings() ? "warn" : "pass")
+                                          : (overall == "partial" ? "warn" : "fail");
+    row.worst = summary.size() > 1 ? summary[0] + "; " + summary[1] : summary[0];
     page.set("verdict", row.verdict);
-    page.set("verdict_class", failed ? "fail" : "pass");
-    page.set("verdict_text", failed ? "the robot does not get through: " + row.worst
-                                    : (warns ? "the robot gets through, with warnings: " + row.worst
-                                             : "the robot gets through in every orientation"));
+    page.set("verdict_class", row.verdict_class);
+    std::string text;
+    for (const auto& l : summary) text += (text.empty() ? "" : "\n") + l;
+    page.set("verdict_text", text);
     // Pictures, from the study's results.
     say("render");
     render::RenderOptions ro;

@@ -86,13 +86,26 @@ const verdicts::CheckResult& Study::Check(const std::vector<double>& mus, double
   return *slot;
 }
 
+const verdicts::Traversal& Study::Traverse(double mu_deg) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  auto& slot = traversals_[Key({mu_deg})];
+  if (!slot) {
+    timeline();
+    slot = std::make_unique<verdicts::Traversal>(
+        verdicts::Traverse(*route_, robot_, solver(), mu_deg, verdicts::kDefaultStepMm));
+  }
+  return *slot;
+}
+
 const mechanics::OrientationEnvelope& Study::Envelope(double mu_deg, double step_mm) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   auto& slot = envelopes_[Key({mu_deg, step_mm})];
   if (!slot) {
     timeline();
-    slot = std::make_unique<mechanics::OrientationEnvelope>(mechanics::ComputeEnvelope(
-        solver(), mechanics::Stations(*route_, robot_, step_mm), mu_deg));
+    const std::vector<double> stations =
+        verdicts::ReachedStations(Traverse(mu_deg), mechanics::Stations(*route_, robot_, step_mm));
+    slot = std::make_unique<mechanics::OrientationEnvelope>(
+        mechanics::ComputeEnvelope(solver(), stations, mu_deg));
   }
   return *slot;
 }
@@ -108,8 +121,15 @@ const dynamics::SimResult& Study::Simulate(double mu_deg, const dynamics::SimOpt
   auto& slot = simulations_[key];
   if (!slot || (o.record && slot->series.empty())) {
     timeline();
+    // The robot stops where its verdicts stop it: the simulation ends at the reach.
+    dynamics::SimOptions so = o;
+    const verdicts::Traversal& t = Traverse(mu_deg);
+    if (!t.complete) {
+      so.stop_s_mm = t.reach_s;
+      so.stop_reason = std::string(verdicts::ToString(t.failure));
+    }
     slot = std::make_unique<dynamics::SimResult>(
-        dynamics::Simulate(*route_, robot_, wall(), mu_deg, o));
+        dynamics::Simulate(*route_, robot_, wall(), mu_deg, so));
   }
   return *slot;
 }

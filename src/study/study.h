@@ -23,6 +23,7 @@
 #include "pcf/pcf.h"
 #include "records/records.h"
 #include "robot/robot.h"
+#include "verdicts/traverse.h"
 #include "verdicts/verdicts.h"
 
 namespace pipeclimb::study {
@@ -61,11 +62,14 @@ class Study {
 
   /// The paths of these orientations, with the widest spread among them.
   const records::Paths& Paths(const std::vector<double>& mus);
-  /// The verdicts of these orientations at body-centre stations every `step_mm`.
+  /// The verdicts of these orientations, the search starting at `step_mm` between events.
   const verdicts::CheckResult& Check(const std::vector<double>& mus, double step_mm,
                                      int threads = 0);
-  /// The poses of one orientation at body-centre stations every `step_mm` (and every fitting
-  /// boundary).
+  /// One orientation's traverse (reach, first failure, located extremes and contact changes),
+  /// searched from verdicts::kDefaultStepMm.
+  const verdicts::Traversal& Traverse(double mu_deg);
+  /// The poses of one orientation within its reach: at body-centre stations every `step_mm` (and
+  /// every fitting boundary), its located changes of contact and extremes.
   const mechanics::OrientationEnvelope& Envelope(double mu_deg, double step_mm);
   /// The poses of one orientation at the given body-centre positions, in order.
   mechanics::OrientationEnvelope Poses(double mu_deg, const std::vector<double>& stations);
@@ -89,6 +93,7 @@ class Study {
   std::unique_ptr<mechanics::PoseSolver> solver_;
   std::map<std::string, std::unique_ptr<records::Paths>> paths_;
   std::map<std::string, std::unique_ptr<verdicts::CheckResult>> checks_;
+  std::map<std::string, std::unique_ptr<verdicts::Traversal>> traversals_;
   std::map<std::string, std::unique_ptr<mechanics::OrientationEnvelope>> envelopes_;
   std::map<std::string, std::unique_ptr<dynamics::SimResult>> simulations_;
 };

@@ -1,0 +1,410 @@
+#include "verdicts/traverse.h"
+
+#include <algorithm>
+#include <boost/math/tools/minima.hpp>
+#include <cmath>
+#include <limits>
+
+#include "core/format.h"
+#include "core/ids.h"
+#include "kinematics/paths.h"
+
+namespace pipeclimb::verdicts {
+
+using mechanics::BodyDof;
+using mechanics::PoseSolver;
+using mechanics::PoseState;
+using mechanics::SolverWarm;
+using network::FittingType;
+using network::Segment;
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Where along the body something meets the wall: the rollers and the chassis stations.
+std::vector<double> Probes(const robot::Robot& r) {
+  std::vector<double> x = r.roller_offsets_mm;
+  for (double c : {-0.5 * r.chassis_length_mm, 0.0, 0.5 * r.chassis_length_mm}) x.push_back(c);
+  std::sort(x.begin(), x.end());
+  return x;
+}
+
+// How far along the route a probe's wall contact can lie from its nominal arc position: the
+// body's offset and tilt carry a ray along the axis by up to rho_free tan(10°), plus a millimetre.
+double Slack(const robot::Robot& r) { return r.free_radius_mm * std::tan(units::Rad(10.0)) + 1; }
+
+// Can the pose not change while every probe stays within [lo, hi] of arc length? Straights of one
+// bore (consecutive pipes are collinear), or one arc whose axis is vertical (the frame turns
+// about the vertical, so gravity is the same in it throughout: the torus's symmetry).
+bool ConstantRegion(const network::Route& route, double lo, double hi) {
+  lo = std::max(lo, 0.0);
+  hi = std::min(hi, route.length());
+  if (hi < lo) return false;
+  const int s0 = route.SegmentAt(lo), s1 = route.SegmentAt(hi);
+  const auto& segs = route.segments();
+  const auto& fits = route.network().fittings;
+  const Segment& first = segs[s0];
+  if (first.kind == Segment::Kind::kArc) {
+    return s0 == s1 && std::abs(first.binormal.z()) >= 1 - 1e-12 &&
+           !fits[first.fitting].IntoBranch();
+  }
+  for (int i = s0; i <= s1; ++i) {
+    const Segment& sg = segs[i];
+    if (sg.kind != Segment::Kind::kLine || fits[sg.fitting].type() != FittingType::kPipe ||
+        sg.r0 != first.r0 || sg.r1 != first.r0)
+      return false;
+  }
+  return true;
+}
+
+struct Sample {
+  double s = 0;
+  PoseState pose;
+  PoseMargins m;
+  bool ok() const { return !m.Failure(); }
+};
+
+// Which rollers touch and which linkages sit on their stops: what a change of contact changes.
+struct Signature {
+  std::array<uint32_t, 3> bits{};
+  bool balanced = true;
+  bool operator==(const Signature&) const = default;
+};
+Signature SignatureOf(const PoseState& p) {
+  Signature g;
+  g.balanced = p.balanced;
+  for (int i = 0; i < 3; ++i) {
+    const auto& m = p.modules[i];
+    g.bits[i] = m.touching | (m.c_front == 0 ? 1u << 16 : 0u) | (m.c_rear == 0 ? 1u << 17 : 0u) |
+                static_cast<uint32_t>(m.rim_contacts) << 18;
+  }
+  return g;
+}
+
+// Tolerances of the located margins by check: what "the same" means across search spacings.
+double Tolerance(CheckKind c) {
+  switch (c) {
+    case CheckKind::kTilt:
+      return 0.05;  // degrees
+    case CheckKind::kTraction:
+      return 1.0;  // N
+    default:
+      return 0.05;  // mm
+  }
+}
+
+constexpr std::array<CheckKind, 4> kSmooth = {CheckKind::kStroke, CheckKind::kTilt,
+                                              CheckKind::kChassis, CheckKind::kTraction};
+
+BodyDof Between(const Sample& l, const Sample& r, double s) {
+  if (l.pose.balanced && r.pose.balanced && r.s > l.s) {
+    const double w = (s - l.s) / (r.s - l.s);
+    const BodyDof &a = l.pose.dof, &b = r.pose.dof;
+    return {a.delta_e1 + w * (b.delta_e1 - a.delta_e1), a.delta_e2 + w * (b.delta_e2 - a.delta_e2),
+            a.tilt_e1 + w * (b.tilt_e1 - a.tilt_e1), a.tilt_e2 + w * (b.tilt_e2 - a.tilt_e2)};
+  }
+  if (l.pose.balanced) return l.pose.dof;
+  if (r.pose.balanced) return r.pose.dof;
+  return {};
+}
+
+}  // namespace
+
+double BranchStop(const network::Route& route, const robot::Robot& robot) {
+  for (const auto& f : route.network().fittings)
+    if (const network::Tee* tee = f.get<network::Tee>(); tee && tee->follow_branch)
+      return route.fittings()[f.index].s0 + tee->center_to_end_mm - 0.5 * robot.robot_length_mm;
+  return kInf;
+}
+
+Traversal Traverse(const network::Route& route, const robot::Robot& robot,
+                   const PoseSolver& solver, double mu_deg, double step_mm) {
+  Traversal T;
+  T.mu_deg = mu_deg;
+  const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
+  const double a = tl.start_s_mm, b = tl.end_s_mm;
+  T.start_s = a;
+  T.end_s = b;
+  const double branch_s = BranchStop(route, robot);
+  for (auto& w : T.worst) w.margin = kInf;
+
+  // ---- Events: where a probe meets a fitting boundary, a tee opening's edge or the branch turn.
+  const std::vector<double> probes = Probes(robot);
+  const double slack = Slack(robot);
+  const double x_lo = probes.front() - slack, x_hi = probes.back() + slack;
+  std::vector<double> ev = {a, b};
+  auto add = [&](double e) {
+    if (e > a && e < b) ev.push_back(e);
+  };
+  const auto& fits = route.fittings();
+  for (size_t i = 1; i < fits.size(); ++i) {
+    for (double x : probes) add(fits[i].s0 - x);
+    add(fits[i].s0 - x_lo);
+    add(fits[i].s0 - x_hi);
+  }
+  for (const auto& f : route.network().fittings)
+    if (const network::Tee* tee = f.get<network::Tee>(); tee && !tee->follow_branch) {
+      const double c = fits[f.index].s0 + tee->center_to_end_mm;
+      const double rb = tee->branch.bore_radius_mm();
+      for (double edge : {c - rb, c + rb}) {
+        for (double x : robot.roller_offsets_mm) add(edge - x);
+        add(edge - x_lo);
+        add(edge - x_hi);
+      }
+    }
+  if (std::isfinite(branch_s)) add(branch_s);
+  std::sort(ev.begin(), ev.end());
+  ev.erase(std::unique(ev.begin(), ev.end(),
+                       [](double x, double y) { return std::abs(x - y) < 1e-6; }),
+           ev.end());
+
+  // ---- Poses: in order along the route from the previous ones (continuation), and between two
+  // known ones for the searches.
+  SolverWarm warm;
+  auto solve = [&](double s, const BodyDof& guess, SolverWarm* w) {
+    Sample x;
+    x.s = s;
+    x.pose = solver.Solve(s, mu_deg, guess, w, /*wide=*/false);
+    x.m = Margins(route, robot, x.pose, branch_s);
+    ++T.poses;
+    return x;
+  };
+  auto between = [&](const Sample& l, const Sample& r, double s) {
+    SolverWarm w = warm;
+    return solve(s, Between(l, r, s), &w);
+  };
+  auto consider = [&](const Sample& x) {
+    for (int c = 0; c < kCheckCount; ++c)
+      if (x.m.margin[c] < T.worst[c].margin) {
+        T.worst[c].margin = x.m.margin[c];
+        T.worst[c].pose = x.pose;
+        T.worst[c].margins = x.m;
+      }
+  };
+  bool stopped = false;
+  // From a pose that passes towards s by continuation (each pose from the last), halving the
+  // step where a pose fails and growing it again after each success: the robot gets to s (the
+  // pose there), or its first failing pose is located to kLocateMm and the traverse stops.
+  auto advance = [&](Sample lo, double target, bool record = true) -> std::optional<Sample> {
+    double step = target - lo.s;
+    while (true) {
+      const double s1 = std::min(target, lo.s + step);
+      Sample c = between(lo, lo, s1);
+      if (c.ok()) {
+        consider(c);
+        if (s1 >= target) return c;
+        lo = std::move(c);
+        step = std::min(2 * step, target - lo.s);
+        continue;
+      }
+      if (step <= kLocateMm) {
+        if (!c.pose.balanced) {
+          // The equilibrium the robot followed ends here: it moves to the nearest one that holds
+          // it, if any (a snap), and goes on from there.
+          Sample w;
+          w.s = c.s;
+          SolverWarm cold;
+          w.pose = solver.Solve(c.s, mu_deg, lo.pose.dof, &cold, /*wide=*/true);
+          w.m = Margins(route, robot, w.pose, branch_s);
+          ++T.poses;
+          if (w.pose.balanced) {
+            if (record) {
+              const double shift = (w.pose.center_W - lo.pose.center_W).norm();
+              T.events.push_back({w.s, -1,
+                                  "the body snaps to the next equilibrium, " +
+                                      format::Fixed(shift, 2) + " mm away"});
+            }
+            if (w.ok()) {
+              consider(w);
+              if (w.s >= target) return w;
+              lo = std::move(w);
+              step = target - lo.s;
+              continue;
+            }
+            c = std::move(w);  // it snaps into a failing pose
+          }
+        }
+        if (!record) return std::nullopt;
+        T.reach_s = c.s;
+        T.failure = *c.m.Failure();
+        T.failure_margins = c.m;
+        T.failure_pose = std::move(c.pose);
+        stopped = true;
+        return std::nullopt;
+      }
+      step *= 0.5;
+    }
+  };
+  // A change of contact between two poses, to kLocateMm (or a failure found on the way).
+  auto locate_contact = [&](Sample lo, Sample hi) {
+    const Signature from = SignatureOf(lo.pose);
+    while (hi.s - lo.s > kLocateMm) {
+      Sample mid = between(lo, hi, 0.5 * (lo.s + hi.s));
+      if (!mid.ok()) {
+        auto got = advance(lo, mid.s);
+        if (!got) return;
+        mid = std::move(*got);
+      }
+      consider(mid);
+      if (SignatureOf(mid.pose) == from)
+        lo = std::move(mid);
+      else
+        hi = std::move(mid);
+    }
+    const Signature to = SignatureOf(hi.pose);
+    if (from.balanced != to.balanced) return;  // a fall is a failure, reported as such
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t diff = from.bits[i] ^ to.bits[i];
+      if ((from.bits[i] >> 18) != (to.bits[i] >> 18))
+        T.events.push_back({hi.s, i, (to.bits[i] >> 18) > (from.bits[i] >> 18)
+                                         ? "its edge meets the rim of an opening"
+                                         : "its edge leaves the rim of an opening"});
+      for (int k = 0; k < 18; ++k) {
+        if (!(diff >> k & 1)) continue;
+        const bool on = to.bits[i] >> k & 1;
+        std::string what;
+        if (k < 16)
+          what = "roller " + std::to_string(k + 1) + (on ? " touches the wall" : " leaves the wall");
+        else
+          what = std::string(k == 16 ? "front" : "rear") + " linkage " +
+                 (on ? "on its extension stop" : "off its extension stop");
+        T.events.push_back({hi.s, i, what});
+      }
+    }
+  };
+  // The minimum of one check's margin between two poses (Brent's method), to kLocateMm.
+  auto minimum = [&](CheckKind c, const Sample& l, const Sample& r) {
+    const double len = r.s - l.s;
+    const int bits =
+        std::clamp(static_cast<int>(std::ceil(1 - std::log2(0.5 * kLocateMm / len))), 4, 40);
+    Sample best;
+    double best_m = kInf;
+    auto f = [&](double x) {
+      Sample p = between(l, r, l.s + x * len);
+      if (!p.ok()) {  // by continuation from the left, to tell a failure from a poor guess
+        if (auto q = advance(l, p.s, false)) p = std::move(*q);
+      }
+      const double v = p.m[c];
+      if (v < best_m) {
+        best_m = v;
+        best = std::move(p);
+      }
+      return v;
+    };
+    std::uintmax_t iters = 60;
+    boost::math::tools::brent_find_minima(f, 0.0, 1.0, bits, iters);
+    return best;
+  };
+
+  // ---- The walk.
+  double h = step_mm;
+  const double h_max = 8 * step_mm;
+  std::optional<Sample> p2, p1;  // the two poses before the current one (in route order)
+  bool p1_after_constant = false;  // p2 -> p1 crossed a constant stretch
+  auto step_to = [&](double s, bool across_constant) {
+    const PoseState* last = p1 ? &p1->pose : nullptr;
+    const PoseState* before = p2 ? &p2->pose : nullptr;
+    // Across a stretch where the pose is constant it is the last one; else extrapolated.
+    Sample x = solve(s,
+                     across_constant && last ? last->dof
+                                             : mechanics::Extrapolate(last, before, s),
+                     &warm);
+    if (!x.ok()) {
+      if (!p1) {  // the first pose fails: it cannot start
+        T.reach_s = x.s;
+        T.failure = *x.m.Failure();
+        T.failure_margins = x.m;
+        T.failure_pose = std::move(x.pose);
+        stopped = true;
+        return;
+      }
+      auto got = advance(*p1, s);
+      if (!got) return;
+      x = std::move(*got);
+    }
+    consider(x);
+    if (p1 && !across_constant && !(SignatureOf(p1->pose) == SignatureOf(x.pose))) {
+      locate_contact(*p1, x);
+      if (stopped) return;
+    }
+    // A sampled local minimum at p1 of a smooth check: search its bracket when the margin
+    // there could be below the worst so far (a lower bound from the neighbouring slopes).
+    if (p2 && p1) {
+      for (CheckKind c : kSmooth) {
+        const double m0 = x.m[c], m1 = p1->m[c], m2 = p2->m[c];
+        if (!(m1 <= m0 && m1 <= m2 && (m1 < m0 || m1 < m2)) || !std::isfinite(m1)) continue;
+        const Sample& l = p1_after_constant ? *p1 : *p2;
+        const Sample& r = across_constant ? *p1 : x;
+        if (r.s - l.s <= kLocateMm) continue;
+        const double sl = std::abs(m1 - m2) / std::max(p1->s - p2->s, 1e-9);
+        const double sr = std::abs(m0 - m1) / std::max(x.s - p1->s, 1e-9);
+        const double bound = m1 - std::max(sl, sr) * (r.s - l.s);
+        const double worst = T.worst[static_cast<int>(c)].margin;
+        if (!(bound < worst - 0.1 * Tolerance(c))) continue;
+        Sample best = minimum(c, l, r);
+        if (!best.ok()) {
+          auto got = advance(l, best.s);
+          if (!got) return;
+          best = std::move(*got);
+        }
+        consider(best);
+      }
+    }
+    // The spacing follows the margins: doubled while a straight line through the last two poses
+    // predicts every smooth margin to a quarter of its tolerance, halved (down to step_mm) when
+    // it misses by more than the tolerance. Extremes are located by the searches above whatever
+    // the spacing; this only spends the poses where the margins bend.
+    if (p2 && p1 && !across_constant && !p1_after_constant && p1->s > p2->s) {
+      double worst_ratio = 0;
+      for (CheckKind c : kSmooth) {
+        const double m0 = x.m[c], m1 = p1->m[c], m2 = p2->m[c];
+        if (!std::isfinite(m0) || !std::isfinite(m1) || !std::isfinite(m2)) continue;
+        const double pred = m1 + (m1 - m2) * (x.s - p1->s) / (p1->s - p2->s);
+        worst_ratio = std::max(worst_ratio, std::abs(m0 - pred) / Tolerance(c));
+      }
+      if (worst_ratio < 0.25)
+        h = std::min(2 * h, h_max);
+      else if (worst_ratio > 1)
+        h = std::max(0.5 * h, step_mm);
+    }
+    p2 = std::move(p1);
+    p1 = std::move(x);
+    p1_after_constant = across_constant;
+  };
+
+  step_to(a, false);
+  for (size_t k = 0; k + 1 < ev.size() && !stopped; ++k) {
+    const double lo = ev[k], hi = ev[k + 1];
+    if (ConstantRegion(route, lo + x_lo, hi + x_hi)) {
+      step_to(hi, true);
+      continue;
+    }
+    for (double s = lo; s < hi && !stopped;) {
+      s = hi - s < 1.25 * h ? hi : s + h;
+      step_to(s, false);
+    }
+  }
+  if (!stopped) {
+    T.complete = true;
+    T.reach_s = b;
+  }
+  return T;
+}
+
+std::vector<double> ReachedStations(const Traversal& t, const std::vector<double>& display) {
+  const double reach = t.complete ? t.end_s + 1e-9 : t.reach_s;
+  std::vector<double> s;
+  for (double x : display)
+    if (x < reach) s.push_back(x);
+  for (const auto& e : t.events)
+    if (e.s_mm < reach) s.push_back(e.s_mm);
+  for (const auto& w : t.worst)
+    if (w.pose && w.pose->s < reach) s.push_back(w.pose->s);
+  std::sort(s.begin(), s.end());
+  s.erase(std::unique(s.begin(), s.end(),
+                      [](double x, double y) { return std::abs(x - y) < 1e-9; }),
+          s.end());
+  return s;
+}
+
+}  // namespace pipeclimb::verdicts

@@ -1,0 +1,55 @@
+// One orientation's traverse (docs/model.md §7): the robot moves from the start and stops at its
+// first failing pose. Stations are events, not samples: fitting boundaries, tee-opening edges and
+// the first branch turn as each probe (roller, chassis station, body centre) meets them; a stretch
+// where the pose cannot change (a straight of constant bore, or a horizontal bend, with every
+// probe inside it) has one pose; between events the search starts at `step_mm` and locates each
+// change of contact, the first failure and every check's extreme to kLocateMm.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "verdicts/verdicts.h"
+
+namespace pipeclimb::verdicts {
+
+struct ContactEvent {
+  double s_mm = 0;
+  int module = 0;  ///< 0..2, -1: the body
+  std::string what;  ///< "roller 2 leaves the wall", "front linkage on its stop", ...
+};
+
+struct Traversal {
+  double mu_deg = 0;
+  double start_s = 0, end_s = 0;
+  bool complete = false;
+  double reach_s = 0;  ///< where it stops (end_s when complete)
+  /// The worst pose of each check over the reached part (none: no pose reached).
+  struct Worst {
+    double margin = 0;
+    std::optional<mechanics::PoseState> pose;
+    PoseMargins margins;
+  };
+  std::array<Worst, kCheckCount> worst;
+  /// The first failing pose, its margins and the check named.
+  std::optional<mechanics::PoseState> failure_pose;
+  PoseMargins failure_margins;
+  CheckKind failure = CheckKind::kFit;
+  std::vector<ContactEvent> events;  ///< changes of contact, located
+  int poses = 0;                     ///< poses solved
+};
+
+/// Where the route's first turn into a tee branch stops the robot: the body centre when the
+/// robot's front reaches the turn (+inf: no such turn).
+double BranchStop(const network::Route& route, const robot::Robot& robot);
+
+/// The traverse of one orientation.
+Traversal Traverse(const network::Route& route, const robot::Robot& robot,
+                   const mechanics::PoseSolver& solver, double mu_deg, double step_mm);
+
+/// The stations of an envelope of this traverse: the display stations within its reach (before
+/// the first failure), its located changes of contact and each check's located extreme, sorted.
+std::vector<double> ReachedStations(const Traversal& t, const std::vector<double>& display);
+
+}  // namespace pipeclimb::verdicts
