@@ -96,6 +96,23 @@ double Tolerance(CheckKind c) {
 constexpr std::array<CheckKind, 4> kSmooth = {CheckKind::kStroke, CheckKind::kTilt,
                                               CheckKind::kChassis, CheckKind::kTraction};
 
+// How far apart two poses are: the centre's offset plus the tilt times a 100 mm lever (mm).
+double Distance(const BodyDof& a, const BodyDof& b) {
+  return std::hypot(a.delta_e1 - b.delta_e1, a.delta_e2 - b.delta_e2) +
+         100.0 * std::hypot(a.tilt_e1 - b.tilt_e1, a.tilt_e2 - b.tilt_e2);
+}
+
+// Did a solve follow the equilibrium the robot is on, or did it land on another one (past a
+// fold, or a second equilibrium of the same contacts)? Along one equilibrium the pose moves
+// smoothly, so it lands near the guess predicted from the poses before: within a quarter
+// millimetre, plus 0.2 mm per millimetre of step, plus half the predicted move (mm of pose:
+// docs/model.md §7). A larger move is taken only once the step is kLocateMm: a snap.
+bool Continuous(const Sample& lo, const BodyDof& guess, const Sample& c) {
+  if (!lo.pose.balanced || !c.pose.balanced) return true;
+  return Distance(c.pose.dof, guess) <=
+         0.25 + 0.2 * std::abs(c.s - lo.s) + 0.5 * Distance(guess, lo.pose.dof);
+}
+
 BodyDof Between(const Sample& l, const Sample& r, double s) {
   if (l.pose.balanced && r.pose.balanced && r.s > l.s) {
     const double w = (s - l.s) / (r.s - l.s);
@@ -167,6 +184,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
     x.pose = solver.Solve(s, mu_deg, guess, w, /*wide=*/false);
     x.m = Margins(route, robot, x.pose, branch_s);
     ++T.poses;
+    if (std::getenv("PC_DEBUG_TRAV")) fprintf(stderr, "solve %.4f ok %d bal %d dof %.3f %.3f %.3f %.3f\n", s, x.ok(), x.pose.balanced, x.pose.dof.delta_e1, x.pose.dof.delta_e2, x.pose.tilt_e1_deg, x.pose.tilt_e2_deg);
     return x;
   };
   auto between = [&](const Sample& l, const Sample& r, double s) {
@@ -185,20 +203,27 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
   // From a pose that passes towards s by continuation (each pose from the last), halving the
   // step where a pose fails and growing it again after each success: the robot gets to s (the
   // pose there), or its first failing pose is located to kLocateMm and the traverse stops.
-  auto advance = [&](Sample lo, double target, bool record = true) -> std::optional<Sample> {
+  auto advance = [&](Sample lo, double target, const Sample* before = nullptr,
+                     bool record = true) -> std::optional<Sample> {
+    std::optional<Sample> prev;  // the pose before lo, for the guess
+    if (before && before->s < lo.s) prev = *before;
     double step = target - lo.s;
     while (true) {
       const double s1 = std::min(target, lo.s + step);
-      Sample c = between(lo, lo, s1);
-      if (c.ok()) {
+      SolverWarm w = warm;
+      const BodyDof guess = mechanics::Extrapolate(&lo.pose, prev ? &prev->pose : nullptr, s1);
+      Sample c = solve(s1, guess, &w);
+      const bool jumped = c.ok() && !Continuous(lo, guess, c);
+      if (c.ok() && !jumped) {
         consider(c);
         if (s1 >= target) return c;
+        prev = std::move(lo);
         lo = std::move(c);
         step = std::min(2 * step, target - lo.s);
         continue;
       }
       if (step <= kLocateMm) {
-        if (!c.pose.balanced) {
+        if (!c.pose.balanced || jumped) {
           // The equilibrium the robot followed ends here: it moves to the nearest one that holds
           // it, if any (a snap), and goes on from there.
           Sample w;
@@ -218,6 +243,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
               consider(w);
               if (w.s >= target) return w;
               lo = std::move(w);
+              prev.reset();
               step = target - lo.s;
               continue;
             }
@@ -235,24 +261,33 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
       step *= 0.5;
     }
   };
-  // A change of contact between two poses, to kLocateMm (or a failure found on the way).
-  auto locate_contact = [&](Sample lo, Sample hi) {
+  // The first change of contact after `lo`, before `hi` (a pose with other contacts, not
+  // necessarily on the robot's equilibrium), located to kLocateMm by bisection; every pose on the
+  // way by continuation from `lo`, so that the change is the one the robot meets. Returns the
+  // pose just after it (nothing when a failure stops the robot on the way).
+  auto locate_contact = [&](Sample lo, Sample hi,
+                            std::optional<Sample> before) -> std::optional<Sample> {
     const Signature from = SignatureOf(lo.pose);
+    bool hi_followed = false;
     while (hi.s - lo.s > kLocateMm) {
-      Sample mid = between(lo, hi, 0.5 * (lo.s + hi.s));
-      if (!mid.ok()) {
-        auto got = advance(lo, mid.s);
-        if (!got) return;
-        mid = std::move(*got);
+      auto mid = advance(lo, 0.5 * (lo.s + hi.s), before ? &*before : nullptr);
+      if (!mid) return std::nullopt;
+      if (SignatureOf(mid->pose) == from) {
+        before = std::move(lo);
+        lo = std::move(*mid);
+      } else {
+        hi = std::move(*mid);
+        hi_followed = true;
       }
-      consider(mid);
-      if (SignatureOf(mid.pose) == from)
-        lo = std::move(mid);
-      else
-        hi = std::move(mid);
+    }
+    if (!hi_followed) {
+      auto got = advance(lo, hi.s, before ? &*before : nullptr);
+      if (!got) return std::nullopt;
+      hi = std::move(*got);
+      if (SignatureOf(hi.pose) == from) return hi;  // no change: the other pose was elsewhere
     }
     const Signature to = SignatureOf(hi.pose);
-    if (from.balanced != to.balanced) return;  // a fall is a failure, reported as such
+    if (from.balanced != to.balanced) return hi;  // a fall is a failure, reported as such
     for (int i = 0; i < 3; ++i) {
       const uint32_t diff = from.bits[i] ^ to.bits[i];
       if ((from.bits[i] >> 18) != (to.bits[i] >> 18))
@@ -271,6 +306,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
         T.events.push_back({hi.s, i, what});
       }
     }
+    return hi;
   };
   // The minimum of one check's margin between two poses (Brent's method), to kLocateMm.
   auto minimum = [&](CheckKind c, const Sample& l, const Sample& r) {
@@ -280,9 +316,13 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
     Sample best;
     double best_m = kInf;
     auto f = [&](double x) {
-      Sample p = between(l, r, l.s + x * len);
-      if (!p.ok()) {  // by continuation from the left, to tell a failure from a poor guess
-        if (auto q = advance(l, p.s, false)) p = std::move(*q);
+      const double sx = l.s + x * len;
+      const BodyDof guess = Between(l, r, sx);
+      SolverWarm w = warm;
+      Sample p = solve(sx, guess, &w);
+      // By continuation from the left where the guess failed or left the equilibrium.
+      if (!p.ok() || !Continuous(l, guess, p)) {
+        if (auto q = advance(l, p.s, nullptr, false)) p = std::move(*q);
       }
       const double v = p.m[c];
       if (v < best_m) {
@@ -305,11 +345,10 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
     const PoseState* last = p1 ? &p1->pose : nullptr;
     const PoseState* before = p2 ? &p2->pose : nullptr;
     // Across a stretch where the pose is constant it is the last one; else extrapolated.
-    Sample x = solve(s,
-                     across_constant && last ? last->dof
-                                             : mechanics::Extrapolate(last, before, s),
-                     &warm);
-    if (!x.ok()) {
+    const BodyDof guess =
+        across_constant && last ? last->dof : mechanics::Extrapolate(last, before, s);
+    Sample x = solve(s, guess, &warm);
+    if (!x.ok() || (p1 && !Continuous(*p1, guess, x))) {
       if (!p1) {  // the first pose fails: it cannot start
         T.reach_s = x.s;
         T.failure = *x.m.Failure();
@@ -318,15 +357,28 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
         stopped = true;
         return;
       }
-      auto got = advance(*p1, s);
+      auto got = advance(*p1, s, p2 ? &*p2 : nullptr);
       if (!got) return;
       x = std::move(*got);
     }
-    consider(x);
-    if (p1 && !across_constant && !(SignatureOf(p1->pose) == SignatureOf(x.pose))) {
-      locate_contact(*p1, x);
-      if (stopped) return;
+    // Each change of contact on the way, located; the pose at s is then the one reached from
+    // the last of them by continuation (at most 64 changes per step).
+    if (p1 && !across_constant) {
+      Sample from = *p1;
+      for (int n = 0; n < 64 && !(SignatureOf(from.pose) == SignatureOf(x.pose)); ++n) {
+        auto after = locate_contact(from, x, n == 0 ? p2 : std::nullopt);
+        if (!after) return;
+        if (after->s >= x.s) {
+          x = std::move(*after);
+          break;
+        }
+        from = std::move(*after);
+        auto got = advance(from, s);
+        if (!got) return;
+        x = std::move(*got);
+      }
     }
+    consider(x);  // only now: a failure on the way stops the robot before x
     // A sampled local minimum at p1 of a smooth check: search its bracket when the margin
     // there could be below the worst so far (a lower bound from the neighbouring slopes).
     if (p2 && p1) {

@@ -155,7 +155,7 @@ PoseMargins Margins(const network::Route& route, const robot::Robot& robot, cons
   for (int i = 0; i < 3; ++i) {
     const ModuleState& mod = p.modules[i];
     auto take = [&](CheckKind c, double v) {
-      if (v < m.margin[I(c)]) {
+      if (v < m.margin[I(c)] - 1e-9) {  // ties (symmetric poses): the first module
         m.margin[I(c)] = v;
         m.module[I(c)] = i;
       }
