@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <span>
-#include <atomic>
-#include <cstdio>
 #include <cstdlib>
 
 #include "core/errors.h"
@@ -215,11 +213,8 @@ bool Converged(const Vec4& r) {
 }
 }  // namespace
 
-std::atomic<long> g_evals{0}, g_jac{0};
-struct Dump { ~Dump() { if (std::getenv("PC_DEBUG_POSES")) fprintf(stderr, "evals %ld jac %ld\n", g_evals.load(), g_jac.load()); } } g_dump;
 PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, double mu_deg,
                                       const BodyDof& dof) const {
-  ++g_evals;
   Eval e;
   const network::Frame& f = pose.f;
   // The body frame: the route frame turned about omega = tilt_e1 e2 - tilt_e2 e1, which takes t
@@ -337,7 +332,6 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   const double max_offset = pose.bore_radius, max_tilt = kLever * 0.5;
   auto eval = [&](const Vec4& q) { return Evaluate(pose, mu_deg, ToDof(q)); };
   auto jacobian = [&](const Vec4& q, const Eval& at) {
-    ++g_jac;
     Eigen::Matrix4d J;
     for (int j = 0; j < 4; ++j) {
       Vec4 qh = q;
@@ -356,6 +350,12 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
     Eval e = eval(q);
     double norm = Scaled(e.r).norm();
     bool j_here = false;  // J was computed at this q
+    neutral_seen = false;  // of this run
+    // Progress: a run whose residual falls by less than a tenth over four full Newton steps has
+    // stalled in a minimum of |r| that is no equilibrium (the contact set's kinks): give up.
+    std::array<double, 4> recent;
+    recent.fill(kInf);
+    int full_steps = 0;
     for (int it = 0; it < 40; ++it) {
       if (Converged(e.r)) {
         *out = std::move(e);
@@ -434,18 +434,22 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
       // Broyden's update keeps the Jacobian (superlinear along the traverse); recompute it when
       // progress slows.
       const Vec4 step = t * dq, dr = Scaled(trial.r) - rs;
+      if (step.norm() < 1e-10) return false;  // no move left: stuck
       const double ss = step.squaredNorm();
       if (ss > 0) J += (dr - J * step) * step.transpose() / ss;
       need_j = tn > 0.5 * norm;
       j_here = false;
       q += step;
       e = std::move(trial);
+      if (!neutral) {
+        if (full_steps >= 4 && tn > 0.9 * recent[full_steps % 4]) return false;
+        recent[full_steps++ % 4] = tn;
+      }
       norm = tn;
       if (std::hypot(q[0], q[1]) > max_offset || std::hypot(q[2], q[3]) > max_tilt) return false;
     }
     return false;
   };
-  const long ev0 = g_evals.load();
   Eval e;
   const Vec4 q0 = ToQ(guess);
   bool ok = false;
@@ -502,7 +506,6 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
     }
     if (warm) warm->neutral = neutral;
   }
-  if (std::getenv("PC_DEBUG_SOLVE")) fprintf(stderr, "solve s=%.3f ok=%d evals=%ld\n", s, ok, g_evals.load() - ev0);
   if (!ok) {
     // No equilibrium: report the modules at the guessed position, where the robot arrived.
     e = eval(q0);

@@ -59,6 +59,7 @@ bool ConstantRegion(const network::Route& route, double lo, double hi) {
 
 struct Sample {
   double s = 0;
+  int epoch = 0;  ///< snaps before it: poses of one epoch lie on one equilibrium
   PoseState pose;
   PoseMargins m;
   bool ok() const { return !m.Failure(); }
@@ -178,13 +179,14 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
   // ---- Poses: in order along the route from the previous ones (continuation), and between two
   // known ones for the searches.
   SolverWarm warm;
+  int snaps = 0;
   auto solve = [&](double s, const BodyDof& guess, SolverWarm* w) {
     Sample x;
     x.s = s;
+    x.epoch = snaps;
     x.pose = solver.Solve(s, mu_deg, guess, w, /*wide=*/false);
     x.m = Margins(route, robot, x.pose, branch_s);
     ++T.poses;
-    if (std::getenv("PC_DEBUG_TRAV")) fprintf(stderr, "solve %.4f ok %d bal %d dof %.3f %.3f %.3f %.3f\n", s, x.ok(), x.pose.balanced, x.pose.dof.delta_e1, x.pose.dof.delta_e2, x.pose.tilt_e1_deg, x.pose.tilt_e2_deg);
     return x;
   };
   auto between = [&](const Sample& l, const Sample& r, double s) {
@@ -233,6 +235,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
           w.m = Margins(route, robot, w.pose, branch_s);
           ++T.poses;
           if (w.pose.balanced) {
+            w.epoch = ++snaps;
             if (record) {
               const double shift = (w.pose.center_W - lo.pose.center_W).norm();
               T.events.push_back({w.s, -1,
@@ -385,8 +388,9 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
       for (CheckKind c : kSmooth) {
         const double m0 = x.m[c], m1 = p1->m[c], m2 = p2->m[c];
         if (!(m1 <= m0 && m1 <= m2 && (m1 < m0 || m1 < m2)) || !std::isfinite(m1)) continue;
-        const Sample& l = p1_after_constant ? *p1 : *p2;
-        const Sample& r = across_constant ? *p1 : x;
+        // Within one equilibrium: a snap in the bracket cuts it at p1.
+        const Sample& l = p1_after_constant || p2->epoch != p1->epoch ? *p1 : *p2;
+        const Sample& r = across_constant || x.epoch != p1->epoch ? *p1 : x;
         if (r.s - l.s <= kLocateMm) continue;
         const double sl = std::abs(m1 - m2) / std::max(p1->s - p2->s, 1e-9);
         const double sr = std::abs(m0 - m1) / std::max(x.s - p1->s, 1e-9);

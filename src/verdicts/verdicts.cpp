@@ -6,7 +6,6 @@
 #include <limits>
 #include <numeric>
 #include <thread>
-#include <cstdio>
 #include <cstdlib>
 
 #include "core/format.h"
@@ -285,7 +284,10 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
     } else if (t.worst[k].pose) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.worst[k].pose, t.worst[k].margins);
       const double scale = MarginScale(robot, c);
-      if (scale > 0) o.min_normalised = std::min(o.min_normalised, v.margin / scale);
+      if (scale > 0) {
+        o.min_normalised = std::min(o.min_normalised, v.margin / scale);
+        o.normalised.push_back(v.margin / scale);
+      }
     } else {
       v.check = c;
       v.unit = std::string(UnitOf(c));
@@ -297,6 +299,7 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
     warn = warn || v.status == Status::kWarn;
     o.checks.push_back(std::move(v));
   }
+  std::sort(o.normalised.begin(), o.normalised.end());
   if (t.failure_pose) {
     o.first_failure =
         MakeVerdict(route, robot, t.failure, t.mu_deg, *t.failure_pose, t.failure_margins);
@@ -435,11 +438,6 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
     bd.at = bd.lo_passes ? lo : hi;
   });
   for (int e : extra) r.poses += e;
-  if (std::getenv("PC_DEBUG_POSES")) {
-    fprintf(stderr, "poses %d (sweep) band-extra", r.poses);
-    for (int e : extra) fprintf(stderr, " %d", e);
-    fprintf(stderr, "\n");
-  }
   // Walk the sorted orientations (around the period when it wraps, from a failing one, in
   // unwrapped degrees); each run of passes is an interval from its left boundary (or the first
   // asked) to its right one (or the last asked).
@@ -489,20 +487,30 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
   }
   std::sort(r.pass_band_deg.begin(), r.pass_band_deg.end());
 
-  // ---- The recommendation: the passing orientation whose smallest normalised margin is largest.
-  double best = -kInf;
+  // ---- The recommendation: the passing orientation whose smallest normalised margin is largest;
+  // ties (within 1e-6: e.g. the riser's traction, the same at every roll) broken by the next
+  // smallest, and so on (leximin); then the first asked.
+  auto better = [](const Orientation& a, const Orientation& b) {
+    for (size_t i = 0; i < std::min(a.normalised.size(), b.normalised.size()); ++i)
+      if (std::abs(a.normalised[i] - b.normalised[i]) > 1e-6)
+        return a.normalised[i] > b.normalised[i];
+    return false;
+  };
+  const Orientation* best = nullptr;
   for (size_t k = 0; k < n; ++k) {
     const Orientation& o = r.orientations[order[k]];
-    if (o.verdict != Status::kFail && o.min_normalised > best) {
-      best = o.min_normalised;
-      r.recommended_mu_deg = o.mu_deg;
-    }
+    if (o.verdict != Status::kFail && (!best || better(o, *best))) best = &o;
   }
+  if (best) r.recommended_mu_deg = best->mu_deg;
 
   // ---- What mu = 0 means.
   const network::Pose start = route.At(r.start_s_mm);
-  r.mu_zero = "mu = 0 puts module A on the " + route.mu_reference() + "; at the start module A points " +
-              Direction(start.f.e1);
+  const std::string& ref = route.mu_reference();
+  r.mu_zero = (ref.rfind("inward", 0) == 0 ? "mu = 0 puts module A on the " + ref
+                                            : "mu = 0 points module A along the route's reference (" +
+                                                  ref + ")") +
+              "; at the start module A points " + Direction(start.f.e1);
+
   return r;
 }
 

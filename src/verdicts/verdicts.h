@@ -102,6 +102,8 @@ struct Orientation {
   /// The smallest margin over its scale among fit, stroke, tilt, chassis and traction, over the
   /// part reached (what the recommendation maximises).
   double min_normalised = 0;
+  /// Every such margin over its scale, ascending: ties of the smallest are broken by the next.
+  std::vector<double> normalised;
   int poses = 0;  ///< poses solved for it
 };
 

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "kinematics/paths.h"
 #include "pcf/pcf.h"
@@ -291,4 +293,128 @@ TEST_CASE("Analytic reducers, run tees and caps agree with the mesh", "[analysis
   CHECK(near_rim < n / 100);
   CHECK(n > 5000);
   CHECK(clear_checked > 1000);
+}
+
+namespace {
+// Independent of WallModel: a point is inside the paper network's bore when it is within the bore
+// radius of some segment's centre line (a line piece or an arc; the paper network has one bore).
+bool InsideRoute(const Route& route, const Vec3& p) {
+  for (const network::Segment& sg : route.segments()) {
+    if (sg.kind == network::Segment::Kind::kLine) {
+      const double h = std::clamp((p - sg.p0).dot(sg.dir), 0.0, sg.length);
+      if ((p - (sg.p0 + h * sg.dir)).norm() < sg.r0) return true;
+    } else {
+      const Vec3 v = p - sg.center;
+      const double z = v.dot(sg.binormal);
+      const Vec3 inplane = v - z * sg.binormal;
+      // Angle from the start radius (centre -> start point) within the arc's sweep.
+      const Vec3 r0 = -sg.normal0, r90 = sg.binormal.cross(r0);
+      double ang = std::atan2(inplane.dot(r90), inplane.dot(r0));
+      if (ang < -1e-12 || ang > sg.angle_rad + 1e-12) continue;
+      const double rho = inplane.norm() - sg.radius;
+      if (rho * rho + z * z < sg.r0 * sg.r0) return true;
+    }
+  }
+  return false;
+}
+double IndependentRay(const Route& route, const Vec3& a, const Vec3& u) {
+  double lo = 0, hi = 400;
+  REQUIRE(InsideRoute(route, a));
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (InsideRoute(route, a + mid * u) ? lo : hi) = mid;
+  }
+  return lo;
+}
+}  // namespace
+
+TEST_CASE("A linkage on its extension stop: the wall gets the spring force less the stop's",
+          "[analysis]") {
+  // Only the rear roller (x = -75) meets a wall 138 mm out; the others face openings. By hand:
+  // minimise k/2 (c_f^2 + c_r^2) with c(-75) = 1.25 c_r - 0.25 c_f >= 1.25 and c >= 0: the front
+  // linkage goes to its stop (c_f = 0), c_r = 1, the roller's multiplier N = k c_r / 1.25 = 12 N
+  // and the stop's sigma = 0.25 N = 3 N: of the springs' 15 N, 12 N reach the wall.
+  const robot::Robot& r = robot::DefaultRobot();
+  const double inf = std::numeric_limits<double>::infinity();
+  const ModuleState m = SolveModule(r, std::vector<double>{138, inf, inf});
+  CHECK(m.c_front == Approx(0).margin(1e-12));
+  CHECK(m.c_rear == Approx(1.0).margin(1e-12));
+  CHECK(m.roller_n[0] == Approx(12.0).margin(1e-9));
+  CHECK(m.stop_front_n == Approx(3.0).margin(1e-9));
+  CHECK(m.stop_rear_n == 0);
+  CHECK(m.normal_n == Approx(12.0).margin(1e-9));
+  CHECK(m.LinkFront(r.spring_rate_n_per_mm) + m.LinkRear(r.spring_rate_n_per_mm) ==
+        Approx(m.normal_n));
+  // Three rollers on one wall: the least-norm split, 2 k c / 3 each.
+  const ModuleState s = SolveModule(r, std::vector<double>{138, 138, 138});
+  for (int k = 0; k < 3; ++k) CHECK(s.roller_n[k] == Approx(2 * 15 * 1.25 / 3));
+}
+
+TEST_CASE("Vertical riser: symmetric, untilted, 1.25 mm preload on every linkage", "[analysis]") {
+  Route route = Paper();
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  PoseSolver solver(route, robot::DefaultRobot(), wall);
+  for (double mu : {0.0, 40.0, 90.0}) {
+    const PoseState p = solver.Solve(300, mu);
+    REQUIRE(p.balanced);
+    CHECK(std::abs(p.delta_e1) < 1e-6);
+    CHECK(std::abs(p.delta_e2) < 1e-6);
+    CHECK(p.TiltDeg() < 1e-6);
+    for (const auto& m : p.modules) {
+      CHECK(m.c_front == Approx(1.25).margin(1e-6));
+      CHECK(m.normal_n == Approx(2 * 15 * 1.25).margin(1e-5));
+    }
+  }
+}
+
+TEST_CASE("Every pose along the paper network is in balance, recomputed from the pose alone",
+          "[analysis]") {
+  // From the reported pose only (body centre and frame, module directions, compressions, roller
+  // forces, stops), with wall distances from an independent inside test: each roller is never
+  // through the wall and touches it where it carries force (complementarity); each bar balances
+  // its springs, stops and roller forces; the body balances gravity and the roller forces, in
+  // force and moment, to 1e-6 N and N mm.
+  Route route = Paper();
+  const robot::Robot& r = robot::DefaultRobot();
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  PoseSolver solver(route, r, wall);
+  const double k = r.spring_rate_n_per_mm;
+  const double xr = r.linkage_offsets_mm[0], xf = r.linkage_offsets_mm[1];
+  int poses = 0;
+  for (double mu : {0.0, 30.0, 60.0, 100.0}) {
+    ForEachPose(solver, Stations(route, r, 23.0), mu, [&](const PoseState& p) {
+      REQUIRE(p.balanced);
+      ++poses;
+      const Vec3 a = p.body_W.t;
+      Vec3 F = r.mass_kg * Vec3(0, 0, -units::kGravity), M = Vec3::Zero();
+      for (int i = 0; i < 3; ++i) {
+        const ModuleState& m = p.modules[i];
+        double n = 0, nx = 0;
+        for (size_t j = 0; j < r.roller_offsets_mm.size(); ++j) {
+          const double x = r.roller_offsets_mm[j];
+          const double d = IndependentRay(route, p.center_W + x * a, p.u_W[i]);
+          const double c = m.c_rear + (m.c_front - m.c_rear) * (x - xr) / (xf - xr);
+          INFO("s " << p.s << " mu " << mu << " module " << i << " roller " << j);
+          CHECK(c >= r.free_radius_mm - d - 1e-6);                      // not through the wall
+          if (m.roller_n[j] > 1e-9) CHECK(c == Approx(r.free_radius_mm - d).margin(1e-6));
+          CHECK(m.roller_n[j] >= 0);
+          n += m.roller_n[j];
+          nx += m.roller_n[j] * x;
+        }
+        REQUIRE(m.rims == 0);  // no openings on this network
+        // The bar: springs out, stops and wall in; forces and moments about the body centre.
+        CHECK(k * (m.c_front + m.c_rear) - m.stop_front_n - m.stop_rear_n ==
+              Approx(n).margin(1e-7));
+        CHECK((k * m.c_front - m.stop_front_n) * xf + (k * m.c_rear - m.stop_rear_n) * xr ==
+              Approx(nx).margin(1e-6));
+        F -= n * p.u_W[i];
+        M -= nx * a.cross(p.u_W[i]);
+      }
+      CHECK(std::abs(F.dot(p.body_W.e1)) <= 1e-6);
+      CHECK(std::abs(F.dot(p.body_W.e2)) <= 1e-6);
+      CHECK(std::abs(M.dot(p.body_W.e1)) <= 1e-6);
+      CHECK(std::abs(M.dot(p.body_W.e2)) <= 1e-6);
+    });
+  }
+  CHECK(poses > 300);
 }

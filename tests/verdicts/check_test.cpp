@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <map>
 
 #include "pcf/pcf.h"
 #include "support/test_networks.h"
+#include "verdicts/traverse.h"
 #include "verdicts/verdicts.h"
 
 using namespace pipeclimb;
@@ -37,9 +39,10 @@ TEST_CASE("The paper's robot passes its own network", "[analysis][check]") {
     CHECK(v[name].status == Status::kPass);
   }
   CHECK(v["fit"].margin == Approx(1.25));
-  // The intrados module rides on its middle roller in the bends: a warning, not a failure.
-  CHECK(v["contact"].status == Status::kWarn);
-  CHECK(v["contact"].type == "elbow");
+  // The intrados module rides on its middle roller in the bends: information, not a warning
+  // (docs/model.md §7: contact warns of nothing; one roller holds the bar).
+  CHECK(v["contact"].status == Status::kPass);
+  CHECK(v["contact"].margin == 1);
 }
 
 TEST_CASE("fit fails outside the modules' reach, with margins in mm", "[analysis][check]") {
@@ -48,7 +51,7 @@ TEST_CASE("fit fails outside the modules' reach, with margins in mm", "[analysis
   CHECK(big["fit"].unit == "mm");
   CHECK(big["fit"].margin == Approx(139.25 - 0.5 * (12.75 - 2 * 0.406) * 25.4).margin(1e-6));
   CHECK_THAT(big["fit"].message, Catch::Contains("no wall contact"));
-  CHECK(big["contact"].status == Status::kFail);
+  CHECK(big["contact"].status == Status::kUnreached);  // it never gets in
   auto small = Run("networks/too-small-nps8.json", robot::DefaultRobot(), {0});
   CHECK(small["fit"].status == Status::kFail);
   CHECK(small["fit"].margin == Approx(0.5 * (8.625 - 2 * 0.322) * 25.4 - 123.25).margin(1e-6));
@@ -61,9 +64,12 @@ TEST_CASE("stroke, tilt, chassis and traction fail when the robot's limits are t
   CHECK(v["stroke"].status == Status::kFail);
   CHECK(v["stroke"].unit == "mm");
   CHECK(v["stroke"].module >= 0);
-  v = Run("networks/mpc3-paper.json", With(R"("geometry": {"tilt_limit_deg": 1})"));
+  // The bars stay parallel to the body on the paper network (moment balance); on the tee header
+  // at mu 12 the body pitches into the NPS 4 opening of route[5] until a bar is at its limit.
+  v = Run("networks/tee-run-cap-nps10.json", robot::DefaultRobot(), {12});
   CHECK(v["tilt"].status == Status::kFail);
   CHECK(v["tilt"].unit == "deg");
+  CHECK(v["tilt"].index == 5);
   v = Run(
       "networks/mpc3-paper.json",
       With(
@@ -86,12 +92,39 @@ TEST_CASE("contact passes in a straight pipe and branch fails into a tee's branc
   for (const auto& v : res.worst)
     if (v.name() == "contact") {
       CHECK(v.status == Status::kPass);
-      CHECK(v.margin == 2);  // three rollers on the wall
+      CHECK(v.margin == 3);  // three rollers on the wall
     }
-  auto b = Run("tests/networks/tee-into-branch.json", robot::DefaultRobot(), {0});
-  CHECK(b["branch"].status == Status::kFail);
-  CHECK(b["branch"].index == 1);
-  CHECK_THAT(b["branch"].message, Catch::Contains("cannot steer"));
+  // Into a tee's branch: module A (up) meets the branch opening, as wide as the bore, before
+  // the front reaches the turn: nothing holds the body (it rises into the branch), a contact
+  // failure; the branch verdict is not reached. On the mesh wall everywhere (the tee followed
+  // into its branch has no closed form; the mixed wall steps by the mesh tolerance at the joint,
+  // README "Known limits").
+  {
+    Route route(pcf::LoadNetworkFile(
+        pipeclimb::testing::SourcePath("tests/networks/tee-into-branch.json")));
+    geometry::Bore bore(route);
+    WallModel mesh(route, &bore, WallMode::kMesh);
+    CheckResult r = Check(route, robot::DefaultRobot(), mesh, {0}, 5.0);
+    REQUIRE(r.orientations[0].first_failure);
+    CHECK(r.orientations[0].first_failure->name() == "contact");
+    CHECK(r.orientations[0].first_failure->index == 1);
+    CHECK(r.orientations[0].first_failure->s_mm < BranchStop(route, robot::DefaultRobot()));
+  }
+  // Where the branch turn comes first (the robot's front reaches it), branch fails there.
+  {
+    Route route(pcf::LoadNetworkFile(
+        pipeclimb::testing::SourcePath("tests/networks/tee-into-branch.json")));
+    geometry::Bore bore(route);
+    WallModel wall(route, &bore, WallMode::kAuto);
+    const double stop = BranchStop(route, robot::DefaultRobot());
+    REQUIRE(std::isfinite(stop));
+    mechanics::PoseSolver solver(route, robot::DefaultRobot(), wall);
+    const PoseState p = solver.Solve(stop, 0);
+    const PoseMargins m = Margins(route, robot::DefaultRobot(), p, stop);
+    CHECK(m[CheckKind::kBranch] < 0);
+    CHECK_THAT(Describe(route, robot::DefaultRobot(), CheckKind::kBranch, p, m),
+               Catch::Contains("cannot steer"));
+  }
   auto paper = Run("networks/mpc3-paper.json", robot::DefaultRobot(), {0});
   CHECK(paper["branch"].status == Status::kPass);
 }
@@ -103,31 +136,124 @@ TEST_CASE("A module over an equal tee's branch opening loses its wall", "[analys
   CHECK_THAT(v["contact"].message, Catch::Contains("0 of 3 rollers"));
 }
 
-TEST_CASE("Check in chunks and on threads equals the verdicts over the whole envelope",
-          "[analysis][check]") {
-  // 47 m of route: about 9,500 stations, so three chunks of 4,096.
+TEST_CASE("Check on one thread and on two gives the same orientations", "[analysis][check]") {
   Route route(
       pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/plant-riser-nps10.json")));
   const robot::Robot& robot = robot::DefaultRobot();
   WallModel wall(route, nullptr, WallMode::kAuto);
-  PoseSolver solver(route, robot, wall);
-  const std::vector<double> stations = Stations(route, robot, 5.0);
-  REQUIRE(stations.size() > 2 * 4096);
   const std::vector<double> mus = {0, 37, 90};
   CheckResult one = Check(route, robot, wall, mus, 5.0, 1),
               two = Check(route, robot, wall, mus, 5.0, 2);
+  REQUIRE(one.orientations.size() == mus.size());
   for (size_t k = 0; k < mus.size(); ++k) {
-    std::vector<Verdict> whole = Verdicts(route, robot, ComputeEnvelope(solver, stations, mus[k]));
-    const auto& a = one.by_orientation[k].second;
-    const auto& b = two.by_orientation[k].second;
-    REQUIRE(a.size() == whole.size());
-    for (size_t i = 0; i < whole.size(); ++i) {
-      INFO(whole[i].name() << " at mu " << mus[k]);
-      CHECK(a[i].margin == whole[i].margin);
-      CHECK(a[i].s_mm == whole[i].s_mm);
-      CHECK(a[i].message == whole[i].message);
-      CHECK(b[i].margin == a[i].margin);
-      CHECK(b[i].message == a[i].message);
+    const Orientation &a = one.orientations[k], &b = two.orientations[k];
+    CHECK(a.mu_deg == mus[k]);
+    CHECK(a.reach_mm == b.reach_mm);
+    REQUIRE(a.checks.size() == b.checks.size());
+    for (size_t i = 0; i < a.checks.size(); ++i) {
+      INFO(a.checks[i].name() << " at mu " << mus[k]);
+      CHECK(a.checks[i].margin == b.checks[i].margin);
+      CHECK(a.checks[i].s_mm == b.checks[i].s_mm);
+      CHECK(a.checks[i].message == b.checks[i].message);
+    }
+  }
+}
+
+TEST_CASE("A robot that cannot enter reaches nothing: fit fails, the rest are unreached",
+          "[analysis][check]") {
+  Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/too-small-nps8.json")));
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  CheckResult r = Check(route, robot::DefaultRobot(), wall, {0, 60}, 5.0);
+  CHECK(r.Overall() == "fail");
+  CHECK(r.pass_band_deg.empty());
+  CHECK_FALSE(r.recommended_mu_deg);
+  for (const Orientation& o : r.orientations) {
+    CHECK_FALSE(o.complete);
+    CHECK(o.reach_mm == Approx(r.start_s_mm));
+    REQUIRE(o.first_failure);
+    CHECK(o.first_failure->name() == "fit");
+    for (const Verdict& v : o.checks) {
+      INFO(v.name());
+      if (v.name() == "fit") {
+        CHECK(v.status == Status::kFail);
+      } else if (v.name() != "branch") {
+        CHECK(v.status == Status::kUnreached);  // traction is not "passed" by 1942 N
+        CHECK(std::isinf(v.margin));
+      }
+    }
+  }
+}
+
+TEST_CASE("The tee header: each orientation stops at its first failure, nothing beyond it",
+          "[analysis][check]") {
+  Route route(
+      pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/tee-run-cap-nps10.json")));
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  const robot::Robot& robot = robot::DefaultRobot();
+  CheckResult r = Check(route, robot, wall, {0, 12, 60, 112}, 5.0);
+  for (const Orientation& o : r.orientations) {
+    INFO("mu " << o.mu_deg);
+    REQUIRE(o.first_failure);
+    CHECK_FALSE(o.complete);
+    CHECK(o.reach_mm < r.end_s_mm);
+    CHECK(o.first_failure->s_mm == Approx(o.reach_mm).margin(0.01));
+    CHECK(o.first_failure->type == "tee");
+    CHECK(o.first_failure->margin < 0.005);  // located at the failure: on or just past zero
+    for (const Verdict& v : o.checks)
+      if (v.status != Status::kUnreached) CHECK(v.s_mm <= o.reach_mm + 1e-9);
+  }
+  // mu 0: module A crosses the NPS 4 opening of route[5] and nothing holds the body there.
+  CHECK(r.orientations[0].first_failure->name() == "contact");
+  CHECK(r.orientations[0].first_failure->index == 5);
+  CHECK(r.Overall() == "fail");
+}
+
+TEST_CASE("The paper network passes at every roll: the pass band is the whole period",
+          "[analysis][check]") {
+  Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  std::vector<double> mus;
+  for (int k = 0; k < 120; k += 10) mus.push_back(k);
+  CheckResult r = Check(route, robot::DefaultRobot(), wall, mus, 5.0);
+  CHECK(r.Overall() == "pass");
+  REQUIRE(r.pass_band_deg.size() == 1);
+  CHECK(r.pass_band_deg[0][0] == 0);
+  CHECK(r.pass_band_deg[0][1] == 120);
+  REQUIRE(r.recommended_mu_deg);
+  // The recommendation has the largest smallest normalised margin of those asked.
+  double best = -1;
+  for (const Orientation& o : r.orientations) {
+    CHECK(o.complete);
+    CHECK(o.reach_mm == Approx(r.end_s_mm));
+    best = std::max(best, o.min_normalised);
+  }
+  for (const Orientation& o : r.orientations)
+    if (o.mu_deg == *r.recommended_mu_deg) CHECK(o.min_normalised == Approx(best).margin(1e-6));
+}
+
+TEST_CASE("A tightened stroke gives a pass band with located edges", "[analysis][check]") {
+  // With 3.6 mm of stroke the paper network passes only where the bends compress the modules
+  // least: a band whose boundaries are bisected between asked orientations to 0.1 degree.
+  Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  const robot::Robot robot = With(R"("geometry": {"stroke_mm": 3.6})");
+  std::vector<double> mus;
+  for (int k = 0; k < 120; k += 5) mus.push_back(k);
+  CheckResult r = Check(route, robot, wall, mus, 5.0);
+  INFO("overall " << r.Overall());
+  REQUIRE(r.Overall() == "partial");
+  REQUIRE_FALSE(r.pass_band_deg.empty());
+  mechanics::PoseSolver solver(route, robot, wall);
+  for (const auto& iv : r.pass_band_deg) {
+    INFO("band " << iv[0] << ".." << iv[1]);
+    CHECK(iv[0] <= iv[1]);
+    // Just inside each located edge the robot passes, a band step outside it stops.
+    for (double edge : {iv[0], iv[1]}) {
+      const bool wraps = iv[0] == 0 || iv[1] == 120;
+      if (wraps && (edge == 0 || edge == 120)) continue;
+      const double in = edge == iv[0] ? edge : edge, out = edge == iv[0] ? edge - 0.2 : edge + 0.2;
+      CHECK(Traverse(route, robot, solver, in, 5.0).complete);
+      CHECK_FALSE(Traverse(route, robot, solver, out, 5.0).complete);
     }
   }
 }
