@@ -91,6 +91,21 @@ def meander(n, path):
                "start": {"point_mm": [0, 0, 0], "direction": "+x"}, "route": route}, open(path, "w"))
 
 
+def plant_line(path):
+    """A 480 m plant line of 85 fittings: 43 straights of 10.6 m joined by 42 long-radius elbows
+    that turn it across, up and down while it runs on along +x (no self-intersection)."""
+    turns = ["+y", "+x", "+z", "+x", "-y", "+x", "-z", "+x"]
+    route = []
+    for i in range(43):
+        route.append({"type": "pipe", "length_mm": 10600})
+        if i < 42:
+            route.append({"type": "elbow", "angle_deg": 90, "radius": "long", "toward": turns[i % 8]})
+    json.dump({"format": "pipeclimb-network/1", "name": "plant line, 85 fittings",
+               "pipe": {"nps": "10", "schedule": "40"},
+               "start": {"point_mm": [0, 0, 1000], "direction": "+x"}, "route": route},
+              open(path, "w"))
+
+
 def fmt_time(s):
     return "%.2f s" % s if s >= 1 else "%.1f ms" % (1e3 * s)
 
@@ -119,8 +134,13 @@ def main():
         if gb("BM_PcfImportLargest") is not None:
             row("PCF import", "the largest real PCF file, in process (`BM_PcfImportLargest`)", gb("BM_PcfImportLargest"))
     paper = "networks/mpc3-paper.json"
-    secs, _ = timed([cli, "check", paper, "--mu", "all", "--step-mm", "1"], repeat=3, cpus="0")
-    row("check", "paper network, `check --mu all --step-mm 1`, one core, best of 3", secs, 2.0)
+    secs, _ = timed([cli, "check", paper, "--mu", "all"], repeat=3)
+    row("check", "paper network, `check networks/mpc3-paper.json --mu all` (120 rolls, located events and extremes, pass band), both cores, best of 3", secs, 0.2)
+    with tempfile.TemporaryDirectory() as tmp:
+        line = os.path.join(tmp, "plant-line.json")
+        plant_line(line)
+        secs, _ = timed([cli, "check", line, "--mu", "all"], repeat=3)
+        row("check, plant line", "480 m, 85 fittings (`bench/run_all.py` `plant_line`), `check --mu all`, both cores, best of 3", secs, 3.0)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="pipeclimb-bench."))
     try:
         secs, _ = timed([cli, "render", paper, "--mu", "30", "--frames", "24", "--size", "1280x720",

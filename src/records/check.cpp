@@ -139,9 +139,11 @@ std::vector<std::string> CheckSummary(const CheckRun& c) {
   for (const auto& o : r.orientations) pass += o.verdict != Status::kFail;
   if (pass > 0) {
     std::string l = "passes for mu ";
-    for (size_t i = 0; i < r.pass_band_deg.size(); ++i)
-      l += (i ? ", " : "") + Deg(r.pass_band_deg[i][0]) + ".." + Deg(r.pass_band_deg[i][1]) +
-           " deg";
+    for (size_t i = 0; i < r.pass_band_deg.size(); ++i) {
+      const auto& iv = r.pass_band_deg[i];
+      l += (i ? ", " : "") + Deg(iv[0]) + (iv[1] > iv[0] ? ".." + Deg(iv[1]) : "");
+    }
+    l += " deg";
     l += " (" + std::to_string(pass) + " of " + std::to_string(r.orientations.size()) + " asked)";
     if (r.recommended_mu_deg) l += "; insert at mu " + Deg(*r.recommended_mu_deg) + " deg";
     lines.push_back(l);

@@ -76,14 +76,14 @@ void Envelope::WriteJson(JsonWriter& w) const {
       .Field("name", net.name);
   w.Key("orientations").BeginArray();
   for (const auto& o : orientations_) {
-    w.BeginObject().Key("fittings").BeginArray();
+    w.BeginObject().Field("complete", o.complete).Key("fittings").BeginArray();
     for (size_t f = 0; f < o.fittings.size(); ++f) {
       if (o.fittings[f][0].empty()) continue;  // no station in it
       w.BeginObject().Field("index", f).Key("modules").BeginArray();
       for (int i = 0; i < 3; ++i) RangeJson(w, o.fittings[f][i], i);
       w.EndArray().Field("type", network::ToString(net.fittings[f].type())).EndObject();
     }
-    w.EndArray().Field("complete", o.complete).Field("mu_deg", o.mu_deg);
+    w.EndArray().Field("mu_deg", o.mu_deg);
     w.Field("reach_mm", Round(o.reach_mm, 2)).Key("route").BeginArray();
     for (int i = 0; i < 3; ++i) RangeJson(w, o.route[i], i);
     w.EndArray().Key("stops");

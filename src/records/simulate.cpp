@@ -20,7 +20,6 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   else
     w.Key("climb_margin").Null();
   w.Field("completed", s.completed).Field("distance_mm", Round(s.distance_mm, 3));
-  w.Field("stalled", s.stalled);
   w.Key("energy")
       .BeginObject()
       .Field("balance_error", Round(s.energy.BalanceError(), 6))
@@ -31,14 +30,7 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
       .Field("slip_J", Round(s.energy.slip_j, 5))
       .EndObject();
   w.Field("kinematic_time_s", Round(s.kinematic_time_s, 4)).Field("lost_mm", Round(s.lost_mm, 4));
-  w.Key("tracks").BeginArray();
-  for (int i = 0; i < 3; ++i)
-    w.BeginObject()
-        .Field("id", TrackName(i))
-        .Field("max_slip_mm_s", Round(s.max_slip_mm_s[i], 5))
-        .Field("rms_slip_mm_s", Round(s.rms_slip_mm_s[i], 5))
-        .EndObject();
-  w.EndArray();
+  w.Field("stalled", s.stalled);
   w.Key("stopped_by");
   if (s.stopped)
     w.BeginObject()
@@ -47,6 +39,14 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
         .EndObject();
   else
     w.Null();
+  w.Key("tracks").BeginArray();
+  for (int i = 0; i < 3; ++i)
+    w.BeginObject()
+        .Field("id", TrackName(i))
+        .Field("max_slip_mm_s", Round(s.max_slip_mm_s[i], 5))
+        .Field("rms_slip_mm_s", Round(s.rms_slip_mm_s[i], 5))
+        .EndObject();
+  w.EndArray();
   // No traverse time for a robot that does not get through.
   w.Key("traverse_time_s");
   if (s.completed)

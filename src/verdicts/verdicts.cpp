@@ -279,7 +279,18 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
   for (int k = 0; k < kCheckCount; ++k) {
     const auto c = static_cast<CheckKind>(k);
     Verdict v;
-    if (t.failure_pose && c == t.failure) {
+    const double branch_s = BranchStop(route, robot);
+    const bool turn_unreached = c == CheckKind::kBranch && std::isfinite(branch_s) &&
+                                !t.complete && t.reach_s < branch_s - 1e-9;
+    if (turn_unreached && !(t.failure_pose && c == t.failure)) {
+      v.check = c;
+      v.unit = std::string(UnitOf(c));
+      v.mu_deg = t.mu_deg;
+      v.margin = kInf;
+      v.status = Status::kUnreached;
+      v.message = "not reached: the robot stops at s = " + format::Fixed(t.reach_s, 2) +
+                  " mm, before the turn into a tee's branch";
+    } else if (t.failure_pose && c == t.failure) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.failure_pose, t.failure_margins);
     } else if (t.worst[k].pose) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.worst[k].pose, t.worst[k].margins);

@@ -222,15 +222,19 @@ if [ "$RC" -eq 0 ] && grep -q '"pipeclimb-robot/1"' "$OUT"; then ok robot_show_d
 # 4c. check and envelope (issue 4): verdicts, margins, exit codes.
 # ---------------------------------------------------------------------------------------------
 run check "$NET" --mu 0,30,60 --step-mm 10
-if [ "$RC" -eq 0 ] && grep -Eq 'PASS' "$OUT" && grep -Eq '^contact +warn' "$OUT"; then ok check_paper_passes; else fail check_paper_passes "rc $RC: $(head -c 300 "$OUT")"; fi
-run check "$NET" --mu 0,30,60 --step-mm 10 --strict
-if [ "$RC" -eq 1 ]; then ok check_strict_warning_fails; else fail check_strict_warning_fails "$(rc_why 1)"; fi
+if [ "$RC" -eq 0 ] && grep -Eq 'PASS$' "$OUT" && grep -Eq '^contact +pass' "$OUT" && grep -q '^passes for mu 0, 30, 60 deg' "$OUT"; then ok check_paper_passes; else fail check_paper_passes "rc $RC: $(head -c 300 "$OUT")"; fi
+# The plant riser's short-radius elbow leaves under 10 % of the stroke: a warning, which --strict
+# makes a failure.
+run check networks/plant-riser-nps10.json --mu all --strict
+if [ "$RC" -eq 1 ] && grep -Eq '^stroke +warn' "$OUT"; then ok check_strict_warning_fails; else fail check_strict_warning_fails "$(rc_why 1)"; fi
 run check networks/too-big-nps12.json --mu 0 --step-mm 20
 if [ "$RC" -eq 1 ] && grep -Eq '^fit +fail +-12\.36 mm' "$OUT" && grep -q 'no wall contact' "$OUT"; then ok check_nps12_fails_fit; else fail check_nps12_fails_fit "rc $RC: $(grep '^fit' "$OUT")"; fi
 run check networks/too-small-nps8.json --mu 0 --step-mm 20
 if [ "$RC" -eq 1 ] && grep -Eq '^fit +fail +-21\.89 mm' "$OUT" && grep -q 'cannot enter' "$OUT"; then ok check_nps8_fails_fit; else fail check_nps8_fails_fit "rc $RC: $(grep '^fit' "$OUT")"; fi
+# Into a tee's branch: the robot stops at the tee (its top module meets the opening) before its
+# front reaches the turn; the branch verdict is then not reached. The first failure is named.
 run check tests/networks/tee-into-branch.json --mu 0 --step-mm 20
-if [ "$RC" -eq 1 ] && grep -Eq '^branch +fail .*cannot steer' "$OUT"; then ok check_tee_branch_fails; else fail check_tee_branch_fails "rc $RC: $(grep '^branch' "$OUT")"; fi
+if [ "$RC" -eq 1 ] && grep -Eq '^mu 0 deg stops at s = [0-9.]+ mm \(route\[[01]\] (pipe|tee)\) because contact fails' "$OUT" && grep -Eq '^branch +unreached' "$OUT"; then ok check_tee_branch_fails; else fail check_tee_branch_fails "rc $RC: $(grep -E '^(mu|branch)' "$OUT")"; fi
 run check "$NET" --mu 0 --step-mm 20 --json
 if [ "$RC" -ne 0 ]; then fail check_json_keys "$(rc_why 0)"
 else
