@@ -2,9 +2,9 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <span>
-#include <cstdlib>
 
 #include "core/errors.h"
 #include "kinematics/paths.h"
@@ -349,7 +349,7 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   auto newton = [&](Vec4 q, Eigen::Matrix4d J, bool need_j, Eval* out) {
     Eval e = eval(q);
     double norm = Scaled(e.r).norm();
-    bool j_here = false;  // J was computed at this q
+    bool j_here = false;   // J was computed at this q
     neutral_seen = false;  // of this run
     // Progress: a run whose residual falls by less than a tenth over four full Newton steps has
     // stalled in a minimum of |r| that is no equilibrium (the contact set's kinks): give up.

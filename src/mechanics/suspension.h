@@ -39,13 +39,13 @@ struct ModuleState {
   /// The wall's push on the module: the sum of the roller contact forces, = k (c_f + c_r) minus
   /// the stop reactions.
   double normal_n = 0;
-  int contacts = 0;   ///< rollers touching the wall
+  int contacts = 0;       ///< rollers touching the wall
   uint32_t touching = 0;  ///< bit k: roller k touches the wall
-  double gap_mm = 0;  ///< no contact: nearest roller's gap to the wall (inf over an opening)
+  double gap_mm = 0;      ///< no contact: nearest roller's gap to the wall (inf over an opening)
   int rollers = 0;
-  std::array<double, kMaxRollers> wall_mm{};    ///< wall distance from the body axis at each roller
-  std::array<double, kMaxRollers> roller_c{};   ///< compression at each roller (bar position)
-  std::array<double, kMaxRollers> roller_n{};   ///< wall force at each roller, along -u, N
+  std::array<double, kMaxRollers> wall_mm{};   ///< wall distance from the body axis at each roller
+  std::array<double, kMaxRollers> roller_c{};  ///< compression at each roller (bar position)
+  std::array<double, kMaxRollers> roller_n{};  ///< wall force at each roller, along -u, N
   /// Rim contacts: where the wall under the bar ends at an opening's edge (between a roller on
   /// the wall and one over the opening), the bar's own edge rests on the rim.
   static constexpr int kMaxRims = 4;

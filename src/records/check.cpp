@@ -61,8 +61,9 @@ std::string MarginText(const verdicts::Verdict& v) {
 }
 
 std::string Place(const verdicts::Verdict& v) {
-  return v.index >= 0 ? "route[" + std::to_string(v.index) + "] " + v.type + " s=" + Fixed(v.s_mm, 2)
-                      : "-";
+  return v.index >= 0
+             ? "route[" + std::to_string(v.index) + "] " + v.type + " s=" + Fixed(v.s_mm, 2)
+             : "-";
 }
 }  // namespace
 

@@ -33,10 +33,7 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   w.Field("stalled", s.stalled);
   w.Key("stopped_by");
   if (s.stopped)
-    w.BeginObject()
-        .Field("check", s.stop_reason)
-        .Field("s_mm", Round(s.stop_s_mm, 2))
-        .EndObject();
+    w.BeginObject().Field("check", s.stop_reason).Field("s_mm", Round(s.stop_s_mm, 2)).EndObject();
   else
     w.Null();
   w.Key("tracks").BeginArray();
@@ -95,9 +92,9 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
   row("traverse time s", [](const auto& x) {
     if (x.completed) return Fixed(x.traverse_time_s, 3);
     if (x.stopped)
-      return x.distance_mm <= 0 ? "cannot enter (" + x.stop_reason + " fails)"
-                                : "stops at s = " + Fixed(x.stop_s_mm, 1) + " mm (" +
-                                      x.stop_reason + " fails)";
+      return x.distance_mm <= 0
+                 ? "cannot enter (" + x.stop_reason + " fails)"
+                 : "stops at s = " + Fixed(x.stop_s_mm, 1) + " mm (" + x.stop_reason + " fails)";
     return "stalled at s = " + Fixed(x.stop_s_mm, 1) + " mm";
   });
   row("kinematic time s", [](const auto& x) { return Fixed(x.kinematic_time_s, 3); });
@@ -111,9 +108,8 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
     row("rms / max slip " + TrackName(i) + " mm/s", [i](const auto& x) {
       return Fixed(x.rms_slip_mm_s[i], 3) + " / " + Fixed(x.max_slip_mm_s[i], 2);
     });
-  row("climb margin x", [](const auto& x) {
-    return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-";
-  });
+  row("climb margin x",
+      [](const auto& x) { return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-"; });
   t.Print(os);
 }
 

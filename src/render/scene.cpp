@@ -23,8 +23,9 @@ Scene GatherScene(study::Study& study, const RenderOptions& opt) {
   if (opt.frame_images || opt.video) {
     // Past the first failure the robot stays where it stopped: no frame shows it further on.
     const verdicts::Traversal& t = study.Traverse(opt.mu_deg);
-    const double last = t.complete ? sc.timeline.end_s_mm
-                                   : std::max(sc.timeline.start_s_mm, t.reach_s - verdicts::kLocateMm);
+    const double last = t.complete
+                            ? sc.timeline.end_s_mm
+                            : std::max(sc.timeline.start_s_mm, t.reach_s - verdicts::kLocateMm);
     std::vector<double> stations = FrameStations(sc.timeline, opt.frames);
     for (double& s : stations) s = std::min(s, last);
     sc.frames = study.Poses(opt.mu_deg, stations).poses;

@@ -156,8 +156,8 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
       data r;
       r.set("name", std::string(v.name()));
       r.set("status", std::string(verdicts::ToString(v.status)));
-      r.set("margin", std::isfinite(v.margin) ? F(v.margin, v.unit == "deg" ? 3 : 2) + " " + v.unit
-                                              : "-");
+      r.set("margin",
+            std::isfinite(v.margin) ? F(v.margin, v.unit == "deg" ? 3 : 2) + " " + v.unit : "-");
       r.set("mu", v.status == verdicts::Status::kUnreached ? "-" : F(v.mu_deg, 0) + "°");
       r.set("module", v.module >= 0 ? TrackName(v.module) : "-");
       r.set("where", v.index >= 0 ? "route[" + std::to_string(v.index) + "] " + v.type +

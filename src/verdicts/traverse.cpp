@@ -135,8 +135,8 @@ double BranchStop(const network::Route& route, const robot::Robot& robot) {
   return kInf;
 }
 
-Traversal Traverse(const network::Route& route, const robot::Robot& robot,
-                   const PoseSolver& solver, double mu_deg, double step_mm) {
+Traversal Traverse(const network::Route& route, const robot::Robot& robot, const PoseSolver& solver,
+                   double mu_deg, double step_mm) {
   Traversal T;
   T.mu_deg = mu_deg;
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
@@ -172,9 +172,9 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
     }
   if (std::isfinite(branch_s)) add(branch_s);
   std::sort(ev.begin(), ev.end());
-  ev.erase(std::unique(ev.begin(), ev.end(),
-                       [](double x, double y) { return std::abs(x - y) < 1e-6; }),
-           ev.end());
+  ev.erase(
+      std::unique(ev.begin(), ev.end(), [](double x, double y) { return std::abs(x - y) < 1e-6; }),
+      ev.end());
 
   // ---- Poses: in order along the route from the previous ones (continuation), and between two
   // known ones for the searches.
@@ -294,15 +294,17 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
     for (int i = 0; i < 3; ++i) {
       const uint32_t diff = from.bits[i] ^ to.bits[i];
       if ((from.bits[i] >> 18) != (to.bits[i] >> 18))
-        T.events.push_back({hi.s, i, (to.bits[i] >> 18) > (from.bits[i] >> 18)
-                                         ? "its edge meets the rim of an opening"
-                                         : "its edge leaves the rim of an opening"});
+        T.events.push_back({hi.s, i,
+                            (to.bits[i] >> 18) > (from.bits[i] >> 18)
+                                ? "its edge meets the rim of an opening"
+                                : "its edge leaves the rim of an opening"});
       for (int k = 0; k < 18; ++k) {
         if (!(diff >> k & 1)) continue;
         const bool on = to.bits[i] >> k & 1;
         std::string what;
         if (k < 16)
-          what = "roller " + std::to_string(k + 1) + (on ? " touches the wall" : " leaves the wall");
+          what =
+              "roller " + std::to_string(k + 1) + (on ? " touches the wall" : " leaves the wall");
         else
           what = std::string(k == 16 ? "front" : "rear") + " linkage " +
                  (on ? "on its extension stop" : "off its extension stop");
@@ -342,7 +344,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot,
   // ---- The walk.
   double h = step_mm;
   const double h_max = 8 * step_mm;
-  std::optional<Sample> p2, p1;  // the two poses before the current one (in route order)
+  std::optional<Sample> p2, p1;    // the two poses before the current one (in route order)
   bool p1_after_constant = false;  // p2 -> p1 crossed a constant stretch
   auto step_to = [&](double s, bool across_constant) {
     const PoseState* last = p1 ? &p1->pose : nullptr;
@@ -457,9 +459,9 @@ std::vector<double> ReachedStations(const Traversal& t, const std::vector<double
   for (const auto& w : t.worst)
     if (w.pose && w.pose->s < reach) s.push_back(w.pose->s);
   std::sort(s.begin(), s.end());
-  s.erase(std::unique(s.begin(), s.end(),
-                      [](double x, double y) { return std::abs(x - y) < 1e-9; }),
-          s.end());
+  s.erase(
+      std::unique(s.begin(), s.end(), [](double x, double y) { return std::abs(x - y) < 1e-9; }),
+      s.end());
   return s;
 }
 

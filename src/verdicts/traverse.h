@@ -16,7 +16,7 @@ namespace pipeclimb::verdicts {
 
 struct ContactEvent {
   double s_mm = 0;
-  int module = 0;  ///< 0..2, -1: the body
+  int module = 0;    ///< 0..2, -1: the body
   std::string what;  ///< "roller 2 leaves the wall", "front linkage on its stop", ...
 };
 

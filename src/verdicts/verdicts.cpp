@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <numeric>
 #include <thread>
-#include <cstdlib>
 
 #include "core/format.h"
 #include "core/ids.h"
@@ -99,8 +99,8 @@ double MarginScale(const robot::Robot& r, CheckKind c) {
     case CheckKind::kTilt:
       return r.tilt_limit_deg;
     case CheckKind::kChassis:
-      return std::max(1.0, r.free_radius_mm - r.stroke_mm - r.chassis_circumradius_mm -
-                               r.clearance_margin_mm);
+      return std::max(
+          1.0, r.free_radius_mm - r.stroke_mm - r.chassis_circumradius_mm - r.clearance_margin_mm);
     case CheckKind::kTraction:
       return r.traction_safety_factor * r.mass_kg * units::kGravity;
     default:
@@ -252,8 +252,8 @@ Status StatusOf(const robot::Robot& robot, CheckKind c, double margin) {
   return Status::kPass;
 }
 
-Verdict MakeVerdict(const network::Route& route, const robot::Robot& robot, CheckKind c,
-                    double mu, const PoseState& p, const PoseMargins& m) {
+Verdict MakeVerdict(const network::Route& route, const robot::Robot& robot, CheckKind c, double mu,
+                    const PoseState& p, const PoseMargins& m) {
   Verdict v;
   v.check = c;
   v.unit = std::string(UnitOf(c));
@@ -280,8 +280,8 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
     const auto c = static_cast<CheckKind>(k);
     Verdict v;
     const double branch_s = BranchStop(route, robot);
-    const bool turn_unreached = c == CheckKind::kBranch && std::isfinite(branch_s) &&
-                                !t.complete && t.reach_s < branch_s - 1e-9;
+    const bool turn_unreached = c == CheckKind::kBranch && std::isfinite(branch_s) && !t.complete &&
+                                t.reach_s < branch_s - 1e-9;
     if (turn_unreached && !(t.failure_pose && c == t.failure)) {
       v.check = c;
       v.unit = std::string(UnitOf(c));
@@ -348,8 +348,7 @@ std::string Direction(const network::Vec3& v) {
   const double z = v.z();
   if (z >= std::cos(units::Rad(15))) return "up";
   if (z <= -std::cos(units::Rad(15))) return "down";
-  if (std::abs(z) <= std::sin(units::Rad(15)))
-    return "horizontally, towards " + format::Vec(v, 2);
+  if (std::abs(z) <= std::sin(units::Rad(15))) return "horizontally, towards " + format::Vec(v, 2);
   return F(std::abs(units::Deg(std::asin(z))), 0) + "° " + (z > 0 ? "above" : "below") +
          " the horizontal, towards " + format::Vec(v, 2);
 }
@@ -481,7 +480,8 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
     }
     const bool next_passes = (periodic || j + 1 < n) && passes((j + 1) % n);
     const Boundary* bd = boundary_after(k);
-    if (!next_passes || (!periodic && j + 1 < n && mus[order[j + 1]] - mus[order[j]] > kBandGapDeg)) {
+    if (!next_passes ||
+        (!periodic && j + 1 < n && mus[order[j + 1]] - mus[order[j]] > kBandGapDeg)) {
       const double to = bd ? bd->at + wrap(j) : mus[order[k]] + wrap(j);
       band.push_back({*from, to});
       from.reset();
@@ -517,9 +517,9 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
   // ---- What mu = 0 means.
   const network::Pose start = route.At(r.start_s_mm);
   const std::string& ref = route.mu_reference();
-  r.mu_zero = (ref.rfind("inward", 0) == 0 ? "mu = 0 puts module A on the " + ref
-                                            : "mu = 0 points module A along the route's reference (" +
-                                                  ref + ")") +
+  r.mu_zero = (ref.rfind("inward", 0) == 0
+                   ? "mu = 0 puts module A on the " + ref
+                   : "mu = 0 points module A along the route's reference (" + ref + ")") +
               "; at the start module A points " + Direction(start.f.e1);
 
   return r;

@@ -95,8 +95,8 @@ std::string Describe(const network::Route& route, const robot::Robot& robot, Che
 struct Orientation {
   double mu_deg = 0;
   Status verdict = Status::kPass;  ///< fail if it stops; warn if a check warns; else pass
-  double reach_mm = 0;  ///< body-centre arc length where it stops (the route's end if it passes)
-  bool complete = false;                 ///< got to the end
+  double reach_mm = 0;    ///< body-centre arc length where it stops (the route's end if it passes)
+  bool complete = false;  ///< got to the end
   std::optional<Verdict> first_failure;  ///< the check, where, its margin there and why
   std::vector<Verdict> checks;           ///< worst place of each, over the part reached
   /// The smallest margin over its scale among fit, stroke, tilt, chassis and traction, over the
@@ -108,15 +108,16 @@ struct Orientation {
 };
 
 struct CheckResult {
-  double start_s_mm = 0, end_s_mm = 0;  ///< the body centre's traverse
+  double start_s_mm = 0, end_s_mm = 0;    ///< the body centre's traverse
   std::vector<Orientation> orientations;  ///< the ones asked, in order
   std::vector<Verdict> worst;  ///< per check, the worst over the orientations (reached parts)
   /// Intervals of mu that pass, [from, to] degrees; boundaries between asked orientations located
   /// to kBandDeg (the passing end of the final bracket).
   std::vector<std::array<double, 2>> pass_band_deg;
-  std::optional<double> recommended_mu_deg;  ///< largest smallest normalised margin of those that pass
-  std::string mu_zero;                       ///< what mu = 0 means on this route
-  int poses = 0;                             ///< poses solved, band boundaries included
+  std::optional<double>
+      recommended_mu_deg;  ///< largest smallest normalised margin of those that pass
+  std::string mu_zero;     ///< what mu = 0 means on this route
+  int poses = 0;           ///< poses solved, band boundaries included
   /// pass: every orientation asked passes; partial: some do; fail: none.
   std::string_view Overall() const;
   bool Failed(bool strict) const;

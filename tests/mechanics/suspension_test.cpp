@@ -1,5 +1,5 @@
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
 
@@ -395,7 +395,7 @@ TEST_CASE("Every pose along the paper network is in balance, recomputed from the
           const double d = IndependentRay(route, p.center_W + x * a, p.u_W[i]);
           const double c = m.c_rear + (m.c_front - m.c_rear) * (x - xr) / (xf - xr);
           INFO("s " << p.s << " mu " << mu << " module " << i << " roller " << j);
-          CHECK(c >= r.free_radius_mm - d - 1e-6);                      // not through the wall
+          CHECK(c >= r.free_radius_mm - d - 1e-6);  // not through the wall
           if (m.roller_n[j] > 1e-9) CHECK(c == Approx(r.free_radius_mm - d).margin(1e-6));
           CHECK(m.roller_n[j] >= 0);
           n += m.roller_n[j];
