@@ -273,7 +273,8 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     const Signature from = SignatureOf(lo.pose);
     bool hi_followed = false;
     while (hi.s - lo.s > kLocateMm) {
-      auto mid = advance(lo, 0.5 * (lo.s + hi.s), before ? &*before : nullptr);
+      const double m = 0.5 * (lo.s + hi.s);
+      auto mid = advance(lo, m, before ? &*before : nullptr);
       if (!mid) return std::nullopt;
       if (SignatureOf(mid->pose) == from) {
         before = std::move(lo);
@@ -433,7 +434,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
   step_to(a, false);
   for (size_t k = 0; k + 1 < ev.size() && !stopped; ++k) {
     const double lo = ev[k], hi = ev[k + 1];
-    if (ConstantRegion(route, lo + x_lo, hi + x_hi)) {
+    if (ConstantRegion(route, lo + x_lo + 1e-6, hi + x_hi - 1e-6)) {
       step_to(hi, true);
       continue;
     }
