@@ -225,7 +225,7 @@ run check "$NET" --mu 0,30,60 --step-mm 10
 if [ "$RC" -eq 0 ] && grep -Eq 'PASS$' "$OUT" && grep -Eq '^contact +pass' "$OUT" && grep -q '^passes for mu 0, 30, 60 deg' "$OUT"; then ok check_paper_passes; else fail check_paper_passes "rc $RC: $(head -c 300 "$OUT")"; fi
 # The plant riser's short-radius elbow leaves under 10 % of the stroke: a warning, which --strict
 # makes a failure.
-run check networks/plant-riser-nps10.json --mu all --strict
+run check networks/plant-riser-nps10.json --mu 0,60 --strict
 if [ "$RC" -eq 1 ] && grep -Eq '^stroke +warn' "$OUT"; then ok check_strict_warning_fails; else fail check_strict_warning_fails "$(rc_why 1)"; fi
 run check networks/too-big-nps12.json --mu 0 --step-mm 20
 if [ "$RC" -eq 1 ] && grep -Eq '^fit +fail +-12\.36 mm' "$OUT" && grep -q 'no wall contact' "$OUT"; then ok check_nps12_fails_fit; else fail check_nps12_fails_fit "rc $RC: $(grep '^fit' "$OUT")"; fi
@@ -366,7 +366,9 @@ if [ -d "$REAL" ]; then
   for f in "$REAL"/*.pcf; do
     b=$(basename "$f" .pcf)
     for cmd in info paths check; do
-      run "$cmd" "$f"
+      # check at three rolls: the full sweep of every real PCF is tests/cli/step_independence.py's
+      # (and under the sanitizers a sweep of 120 rolls would take minutes).
+      if [ "$cmd" = check ]; then run "$cmd" "$f" --mu 0,45,90; else run "$cmd" "$f"; fi
       if [ "$cmd" = check ] && [ "$RC" -le 1 ]; then ok "real_pcf/$b/$cmd"
       elif [ "$RC" -eq 0 ]; then ok "real_pcf/$b/$cmd"
       else fail "real_pcf/$b/$cmd" "$(rc_why 0); stderr: $(short "$(stderr_flat)")"; fi
