@@ -485,26 +485,21 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
     for (const ModuleState& m : e.mods)
       resisting += m.Supports() >= 2 || m.stop_front_n > 0 || m.stop_rear_n > 0;
     const bool suspect = neutral_seen || resisting < 2;
-    bool neutral = false;
     for (int pass = 0; pass < 4 && suspect; ++pass) {
       const Eigen::Matrix4d Jf = jacobian(q_end, e);
       const Eigen::JacobiSVD<Eigen::Matrix4d> svd(Jf, Eigen::ComputeFullU | Eigen::ComputeFullV);
       const Vec4 sv = svd.singularValues();
       Vec4 dq = Vec4::Zero();
-      neutral = false;
       for (int i = 0; i < 4; ++i)
         if (!(sv[i] > 1e-6 * sv[0])) {
           const Vec4 v = svd.matrixV().col(i);
           dq -= v * v.dot(q_end);
-          neutral = true;
         }
       if (dq.norm() < 1e-9) break;
       Eval moved;
-      const Vec4 from = q_end;
-      if (!newton(from + dq, Jf, false, &moved)) break;
+      if (!newton(q_end + dq, Jf, false, &moved)) break;
       e = std::move(moved);
     }
-    if (warm) warm->neutral = neutral;
   }
   if (!ok) {
     // No equilibrium: report the modules at the guessed position, where the robot arrived.

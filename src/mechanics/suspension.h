@@ -112,7 +112,6 @@ inline constexpr double kForceTolN = 1e-7, kMomentTolNmm = 1e-6;
 struct SolverWarm {
   Eigen::Matrix4d jacobian = Eigen::Matrix4d::Zero();
   bool valid = false;
-  bool neutral = false;  ///< the last pose had directions nothing resists
 };
 
 class PoseSolver {

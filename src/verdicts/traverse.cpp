@@ -189,10 +189,6 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     ++T.poses;
     return x;
   };
-  auto between = [&](const Sample& l, const Sample& r, double s) {
-    SolverWarm w = warm;
-    return solve(s, Between(l, r, s), &w);
-  };
   auto consider = [&](const Sample& x) {
     for (int c = 0; c < kCheckCount; ++c)
       if (x.m.margin[c] < T.worst[c].margin) {
@@ -234,6 +230,8 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
           w.pose = solver.Solve(c.s, mu_deg, lo.pose.dof, &cold, /*wide=*/true);
           w.m = Margins(route, robot, w.pose, branch_s);
           ++T.poses;
+          // A jump the wide search does not better: the equilibrium the solve landed on.
+          if (jumped && !w.pose.balanced) w = c;
           if (w.pose.balanced) {
             w.epoch = ++snaps;
             if (record) {

@@ -274,46 +274,43 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
   o.reach_mm = t.reach_s;
   o.complete = t.complete;
   o.poses = t.poses;
-  o.min_normalised = kInf;
   bool warn = false;
+  // A turn into a branch beyond the reach is not passed: it is not reached.
+  const double branch_s = BranchStop(route, robot);
+  const bool turn_unreached = std::isfinite(branch_s) && !t.complete && t.reach_s < branch_s - 1e-9;
+  auto unreached = [&](CheckKind c, std::string message) {
+    Verdict v;
+    v.check = c;
+    v.unit = std::string(UnitOf(c));
+    v.mu_deg = t.mu_deg;
+    v.margin = kInf;
+    v.status = Status::kUnreached;
+    v.message = std::move(message);
+    return v;
+  };
   for (int k = 0; k < kCheckCount; ++k) {
     const auto c = static_cast<CheckKind>(k);
+    const bool failed_here = t.failure_pose && c == t.failure;
     Verdict v;
-    const double branch_s = BranchStop(route, robot);
-    const bool turn_unreached = c == CheckKind::kBranch && std::isfinite(branch_s) && !t.complete &&
-                                t.reach_s < branch_s - 1e-9;
-    if (turn_unreached && !(t.failure_pose && c == t.failure)) {
-      v.check = c;
-      v.unit = std::string(UnitOf(c));
-      v.mu_deg = t.mu_deg;
-      v.margin = kInf;
-      v.status = Status::kUnreached;
-      v.message = "not reached: the robot stops at s = " + format::Fixed(t.reach_s, 2) +
-                  " mm, before the turn into a tee's branch";
-    } else if (t.failure_pose && c == t.failure) {
+    if (failed_here) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.failure_pose, t.failure_margins);
+      o.first_failure = v;
+    } else if (c == CheckKind::kBranch && turn_unreached) {
+      v = unreached(c, "not reached: the robot stops at s = " + format::Fixed(t.reach_s, 2) +
+                           " mm, before the turn into a tee's branch");
     } else if (t.worst[k].pose) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.worst[k].pose, t.worst[k].margins);
       const double scale = MarginScale(robot, c);
-      if (scale > 0) {
-        o.min_normalised = std::min(o.min_normalised, v.margin / scale);
-        o.normalised.push_back(v.margin / scale);
-      }
+      if (scale > 0) o.normalised.push_back(v.margin / scale);
     } else {
-      v.check = c;
-      v.unit = std::string(UnitOf(c));
-      v.mu_deg = t.mu_deg;
-      v.margin = kInf;
-      v.status = Status::kUnreached;
-      v.message = "not reached: the robot stops before any pose where this applies";
+      v = unreached(c, "not reached: the robot stops before any pose where this applies");
     }
     warn = warn || v.status == Status::kWarn;
     o.checks.push_back(std::move(v));
   }
   std::sort(o.normalised.begin(), o.normalised.end());
+  o.min_normalised = o.normalised.empty() ? kInf : o.normalised.front();
   if (t.failure_pose) {
-    o.first_failure =
-        MakeVerdict(route, robot, t.failure, t.mu_deg, *t.failure_pose, t.failure_margins);
     o.verdict = Status::kFail;
   } else {
     o.verdict = warn ? Status::kWarn : Status::kPass;

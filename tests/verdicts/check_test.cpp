@@ -251,8 +251,8 @@ TEST_CASE("A tightened stroke gives a pass band with located edges", "[analysis]
     for (double edge : {iv[0], iv[1]}) {
       const bool wraps = iv[0] == 0 || iv[1] == 120;
       if (wraps && (edge == 0 || edge == 120)) continue;
-      const double in = edge == iv[0] ? edge : edge, out = edge == iv[0] ? edge - 0.2 : edge + 0.2;
-      CHECK(Traverse(route, robot, solver, in, 5.0).complete);
+      const double out = edge == iv[0] ? edge - 0.2 : edge + 0.2;
+      CHECK(Traverse(route, robot, solver, edge, 5.0).complete);
       CHECK_FALSE(Traverse(route, robot, solver, out, 5.0).complete);
     }
   }
