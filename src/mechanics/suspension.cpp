@@ -7,7 +7,7 @@
 #include <span>
 
 #include "core/errors.h"
-#include "kinematics/paths.h"
+#include "core/units.h"
 
 namespace pipeclimb::mechanics {
 namespace {
@@ -27,6 +27,25 @@ void LeastNormMultipliers(std::span<const Constraint> act, const Eigen::Vector2d
   for (size_t j = 0; j < n; ++j) lambda[j] = 0;
   if (n == 0 || g.squaredNorm() == 0) return;
   auto a = [&](size_t j) { return Eigen::Vector2d(act[j].a_f, act[j].a_r); };
+  // One active constraint, or two independent ones: the multipliers are unique (the same the
+  // least-norm problem gives), solved directly; kept when nonnegative.
+  if (n == 1) {
+    lambda[0] = std::max(0.0, a(0).dot(g) / a(0).squaredNorm());
+    return;
+  }
+  if (n == 2) {
+    Eigen::Matrix2d A;
+    A << a(0), a(1);
+    const double det = A.determinant();
+    if (std::abs(det) > 1e-9 * A.squaredNorm()) {
+      const Eigen::Vector2d l = A.inverse() * g;
+      if (l[0] >= 0 && l[1] >= 0) {
+        lambda[0] = l[0];
+        lambda[1] = l[1];
+        return;
+      }
+    }
+  }
   auto solve = [&](const Eigen::Matrix2d& H, const Eigen::Vector2d& rhs) {
     const double det = H.determinant(), scale = H.squaredNorm();
     if (std::abs(det) > 1e-12 * scale) return Eigen::Vector2d(H.inverse() * rhs);
@@ -39,7 +58,10 @@ void LeastNormMultipliers(std::span<const Constraint> act, const Eigen::Vector2d
   Eigen::Vector2d y = solve(H, g);
   auto phi = [&](const Eigen::Vector2d& v) {
     double s = 0;
-    for (size_t j = 0; j < n; ++j) s += 0.5 * std::pow(std::max(0.0, a(j).dot(v)), 2);
+    for (size_t j = 0; j < n; ++j) {
+      const double z = std::max(0.0, a(j).dot(v));
+      s += 0.5 * z * z;
+    }
     return s - g.dot(v);
   };
   for (int it = 0; it < 30; ++it) {
@@ -100,7 +122,9 @@ ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_
     return true;
   };
   // The least-norm point of a convex polygon: the origin, a projection onto an edge line, or a
-  // vertex. Few constraints: enumerate.
+  // vertex. Few constraints: enumerate. A feasible projection onto one constraint's line is the
+  // least-norm point of that constraint's half-plane, which holds the polygon: it is the
+  // optimum, and no vertex need be tried.
   double best_f = 0, best_r = 0, best = kInf;
   auto consider = [&](double cf, double cr) {
     double e = cf * cf + cr * cr;
@@ -112,11 +136,13 @@ ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_
   };
   consider(0, 0);
   for (const auto& c : cons) {
-    if (best == 0) break;  // fully extended: no wall within reach
+    if (best == 0) break;    // fully extended: no wall within reach
+    if (c.b <= 0) continue;  // its line's nearest point is the origin or beyond it: infeasible
     double n2 = c.a_f * c.a_f + c.a_r * c.a_r;
     consider(c.b * c.a_f / n2, c.b * c.a_r / n2);
   }
-  for (size_t i = 0; i < cons.size() && best > 0; ++i)
+  const bool projected = std::isfinite(best);
+  for (size_t i = 0; i < cons.size() && best > 0 && !projected; ++i)
     for (size_t j = i + 1; j < cons.size(); ++j) {
       double det = cons[i].a_f * cons[j].a_r - cons[i].a_r * cons[j].a_f;
       if (std::abs(det) < 1e-12) continue;
@@ -202,6 +228,7 @@ namespace {
 using Vec4 = Eigen::Vector4d;
 // Unknowns scaled to mm: the tilts times a lever of 100 mm; residuals to N: moments over it.
 constexpr double kLever = 100;
+constexpr double kFamilyTol = 1e-6;
 Vec4 ToQ(const BodyDof& d) {
   return {d.delta_e1, d.delta_e2, kLever * d.tilt_e1, kLever * d.tilt_e2};
 }
@@ -213,7 +240,22 @@ bool Converged(const Vec4& r) {
 }
 }  // namespace
 
-PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, double mu_deg,
+struct PoseSolver::Roll {
+  Roll(const WallModel& wall, const robot::Robot& robot, double mu, double s_body) : deg(mu) {
+    for (int i = 0; i < 3; ++i) {
+      const double a = units::Rad(mu + 120.0 * i);
+      c[i] = std::cos(a);
+      s[i] = std::sin(a);
+    }
+    for (size_t k = 0; k < robot.roller_offsets_mm.size(); ++k)
+      fitting[k] = wall.FittingAt(s_body + robot.roller_offsets_mm[k]);
+  }
+  double deg;
+  std::array<double, 3> c, s;
+  std::array<int, kMaxRollers> fitting{};  ///< where each roller's rays start (its route position)
+};
+
+PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& roll,
                                       const BodyDof& dof) const {
   Eval e;
   const network::Frame& f = pose.f;
@@ -230,7 +272,7 @@ PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, double mu_deg,
     e.body = f;
   }
   e.center = pose.p + dof.delta_e1 * f.e1 + dof.delta_e2 * f.e2;
-  e.u = kinematics::ModuleDirections(e.body, mu_deg);
+  for (int i = 0; i < 3; ++i) e.u[i] = roll.c[i] * e.body.e1 + roll.s[i] * e.body.e2;
   const Vec3& a = e.body.t;
   Vec3 F = robot_.mass_kg * Vec3(0, 0, -units::kGravity), M = Vec3::Zero();
   const auto& xs = robot_.roller_offsets_mm;
@@ -239,7 +281,8 @@ PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, double mu_deg,
   const double jump = 0.25 * pose.bore_radius;
   for (int i = 0; i < 3; ++i) {
     auto ray = [&](double x) { return wall_.Ray(e.center + x * a, e.u[i], pose.s + x); };
-    for (size_t k = 0; k < xs.size(); ++k) wall[k] = ray(xs[k]);
+    for (size_t k = 0; k < xs.size(); ++k)
+      wall[k] = wall_.RayIn(roll.fitting[k], e.center + xs[k] * a, e.u[i]);
     // Where the wall under the bar ends (an opening between two rollers: the distance jumps),
     // the bar's edge meets the rim: bisect for the edge on the wall side.
     std::array<RimProbe, ModuleState::kMaxRims> rim_store;
@@ -321,7 +364,7 @@ PoseState PoseSolver::Finish(const network::Pose& pose, double mu_deg, const Eva
 
 PoseState PoseSolver::At(double s, double mu_deg, const BodyDof& dof) const {
   const network::Pose pose = route_.At(s);
-  const Eval e = Evaluate(pose, mu_deg, dof);
+  const Eval e = Evaluate(pose, Roll(wall_, robot_, mu_deg, pose.s), dof);
   return Finish(pose, mu_deg, e, Converged(e.r));
 }
 
@@ -330,7 +373,8 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   const network::Pose pose = route_.At(s);
   // Beyond these the body has fallen: nothing holds it within the bore.
   const double max_offset = pose.bore_radius, max_tilt = kLever * 0.5;
-  auto eval = [&](const Vec4& q) { return Evaluate(pose, mu_deg, ToDof(q)); };
+  const Roll roll(wall_, robot_, mu_deg, pose.s);
+  auto eval = [&](const Vec4& q) { return Evaluate(pose, roll, ToDof(q)); };
   auto jacobian = [&](const Vec4& q, const Eval& at) {
     Eigen::Matrix4d J;
     for (int j = 0; j < 4; ++j) {
@@ -477,7 +521,9 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   }
   // Of a family of equilibria (directions nothing resists), the least tilted: wherever the
   // guess put the body along them, project it onto the family's member nearest the centred,
-  // untilted body and balance again (a few passes, each with a fresh Jacobian).
+  // untilted body and balance again (a few passes, each with a fresh Jacobian), until the move
+  // along the family is under kFamilyTol (mm of offset, or of tilt times the 100 mm lever: far
+  // below what any record prints; Newton's own residual tolerance leaves ~1e-7 of noise there).
   if (ok) {
     // A bar resists the body's tilt about the axis a x u_i only when it rests on two supports or
     // on a stop; with fewer than two such bars some tilt is unresisted.
@@ -495,10 +541,14 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
           const Vec4 v = svd.matrixV().col(i);
           dq -= v * v.dot(q_end);
         }
-      if (dq.norm() < 1e-9) break;
+      if (dq.norm() < kFamilyTol) break;
       Eval moved;
-      if (!newton(q_end + dq, Jf, false, &moved)) break;
+      const Vec4 projected = q_end + dq;
+      if (!newton(projected, Jf, false, &moved)) break;
       e = std::move(moved);
+      // Balancing again moved the body off the projected point by less than the tolerance: it
+      // is on the family there, and its member nearest the centred body (no fresh pass needed).
+      if ((q_end - projected).norm() < kFamilyTol) break;
     }
   }
   if (!ok) {

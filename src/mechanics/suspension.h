@@ -133,7 +133,8 @@ class PoseSolver {
 
  private:
   struct Eval;
-  Eval Evaluate(const network::Pose& pose, double mu_deg, const BodyDof& dof) const;
+  struct Roll;  // the roll and its module angles' cosines and sines, computed once per solve
+  Eval Evaluate(const network::Pose& pose, const Roll& roll, const BodyDof& dof) const;
   PoseState Finish(const network::Pose& pose, double mu_deg, const Eval& e, bool balanced) const;
   const network::Route& route_;
   const robot::Robot& robot_;

@@ -289,9 +289,12 @@ double WallModel::AnalyticRay(int i, const Vec3& a, const Vec3& u, int hops) con
   return AnalyticRay(next, a, u, hops + 1);
 }
 
-double WallModel::Ray(const Vec3& a, const Vec3& u, double s) const {
+int WallModel::FittingAt(double s) const {
   const int seg = route_.SegmentAt(std::clamp(s, 0.0, route_.length()));
-  const int fitting = route_.segments()[seg].fitting;
+  return route_.segments()[seg].fitting;
+}
+
+double WallModel::RayIn(int fitting, const Vec3& a, const Vec3& u) const {
   if (mode_ == WallMode::kMesh) return MeshRay(fitting, a, u);
   return AnalyticRay(fitting, a, u, 0);
 }

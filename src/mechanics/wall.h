@@ -32,7 +32,11 @@ class WallModel {
 
   /// Distance from `a` along unit `u` to the wall; `s` is the route position of `a` (it picks the
   /// fitting). +infinity when the ray meets no wall (an opening).
-  double Ray(const Vec3& a, const Vec3& u, double s) const;
+  double Ray(const Vec3& a, const Vec3& u, double s) const { return RayIn(FittingAt(s), a, u); }
+  /// The fitting whose wall a ray from route position s starts in (for RayIn).
+  int FittingAt(double s) const;
+  /// Ray() with the fitting found once (every ray from one roller of one pose starts in it).
+  double RayIn(int fitting, const Vec3& a, const Vec3& u) const;
   /// Distance from `q`, inside the bore near route position `s`, to the nearest wall.
   double Clearance(const Vec3& q, double s) const;
 

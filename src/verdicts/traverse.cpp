@@ -266,14 +266,26 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
   // necessarily on the robot's equilibrium), located to kLocateMm by bisection; every pose on the
   // way by continuation from `lo`, so that the change is the one the robot meets. Returns the
   // pose just after it (nothing when a failure stops the robot on the way).
-  auto locate_contact = [&](Sample lo, Sample hi,
-                            std::optional<Sample> before) -> std::optional<Sample> {
+  // `seen`: the poses followed by earlier searches of this step (in s order); the nearest one
+  // after `lo` of `lo`'s epoch with other contacts is a tighter bracket than `hi` (contacts often
+  // change in a cascade within a fraction of a millimetre), and every pose followed here joins it.
+  auto locate_contact = [&](Sample lo, Sample hi, std::optional<Sample> before,
+                            std::vector<Sample>& seen) -> std::optional<Sample> {
     const Signature from = SignatureOf(lo.pose);
     bool hi_followed = false;
+    for (const Sample& x : seen)
+      if (x.s > lo.s && x.s < hi.s && x.epoch == lo.epoch && !(SignatureOf(x.pose) == from)) {
+        hi = x;
+        hi_followed = true;
+        break;
+      }
     while (hi.s - lo.s > kLocateMm) {
       const double m = 0.5 * (lo.s + hi.s);
       auto mid = advance(lo, m, before ? &*before : nullptr);
       if (!mid) return std::nullopt;
+      seen.insert(std::upper_bound(seen.begin(), seen.end(), mid->s,
+                                   [](double v, const Sample& x) { return v < x.s; }),
+                  *mid);
       if (SignatureOf(mid->pose) == from) {
         before = std::move(lo);
         lo = std::move(*mid);
@@ -369,8 +381,9 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     // the last of them by continuation (at most 64 changes per step).
     if (p1 && !across_constant) {
       Sample from = *p1;
+      std::vector<Sample> seen;
       for (int n = 0; n < 64 && !(SignatureOf(from.pose) == SignatureOf(x.pose)); ++n) {
-        auto after = locate_contact(from, x, n == 0 ? p2 : std::nullopt);
+        auto after = locate_contact(from, x, n == 0 ? p2 : std::nullopt, seen);
         if (!after) return;
         if (after->s >= x.s) {
           x = std::move(*after);

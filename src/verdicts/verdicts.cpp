@@ -24,6 +24,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Asked orientations further apart than this are not neighbours: no band boundary between them.
 constexpr double kBandGapDeg = 10;
+constexpr double kTieMargin = 1e-5;
 
 std::string F(double v, int d = 2) { return format::Fixed(v, d); }
 int I(CheckKind c) { return static_cast<int>(c); }
@@ -398,8 +399,10 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
         continue;
       }
       const Verdict& v = o.checks[c];
+      // Margins equal to within kTieMargin (a tenth of the records' last printed digit) are a
+      // tie: the first asked keeps it, so solver noise never picks between equal orientations.
       if (v.status != Status::kUnreached &&
-          (r.worst[c].status == Status::kUnreached || v.margin < r.worst[c].margin))
+          (r.worst[c].status == Status::kUnreached || v.margin < r.worst[c].margin - kTieMargin))
         r.worst[c] = v;
     }
 
