@@ -232,6 +232,30 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
           ++T.poses;
           // A jump the wide search does not better: the equilibrium the solve landed on.
           if (jumped && !w.pose.balanced) w = c;
+          // Newton failing at one point is no fall: where the wall has a kink under a roller (a
+          // grazing ray at an opening's edge) it may converge only a little further on. Up to
+          // 4 kLocateMm past it (past the target too: the pose returned is then that one), an
+          // equilibrium continuous with the last one is the robot going on along its
+          // equilibrium (no snap).
+          bool went_on = false;
+          for (double d = 0.5 * kLocateMm; !w.pose.balanced && d <= 4 * kLocateMm; d *= 2) {
+            Sample v;
+            v.s = std::min(c.s + d, route.length());
+            v.epoch = snaps;
+            v.pose = solver.Solve(v.s, mu_deg, lo.pose.dof, nullptr, /*wide=*/true);
+            v.m = Margins(route, robot, v.pose, branch_s);
+            ++T.poses;
+            if (v.pose.balanced && v.ok() && Continuous(lo, lo.pose.dof, v)) {
+              consider(v);
+              if (v.s >= target) return v;
+              prev = std::move(lo);
+              lo = std::move(v);
+              step = std::min(2 * kLocateMm, target - lo.s);
+              went_on = true;
+              break;
+            }
+          }
+          if (went_on) continue;
           if (w.pose.balanced) {
             w.epoch = ++snaps;
             if (record) {
@@ -283,6 +307,11 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
       const double m = 0.5 * (lo.s + hi.s);
       auto mid = advance(lo, m, before ? &*before : nullptr);
       if (!mid) return std::nullopt;
+      if (mid->s >= hi.s) {  // stepped over a point Newton could not solve, past hi
+        hi = std::move(*mid);
+        hi_followed = true;
+        break;
+      }
       seen.insert(std::upper_bound(seen.begin(), seen.end(), mid->s,
                                    [](double v, const Sample& x) { return v < x.s; }),
                   *mid);

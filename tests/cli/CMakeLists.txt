@@ -6,10 +6,22 @@ add_test(NAME cli_bad_inputs
 add_test(NAME cli_hardening
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_tests.sh $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
 # The verdicts do not depend on the search spacing: check --json at --step-mm 1, 2, 5 and 10 on
-# every shipped network (issue 15). The real PCFs are not in it yet: revit-r2p_sample.pcf still
-# differs at mu 89-91 near a fold at its first reducing tee (README "Known limits"); run
-# tests/cli/step_independence.py on ../shared/data/pcf/*.pcf to see it.
+# every shipped network (issue 15), and on the real plant PCFs when ../shared/data/pcf is there
+# (skipped, exit 77, when it is not).
 add_test(NAME step_independence
   COMMAND bash -c "exec python3 ${CMAKE_CURRENT_SOURCE_DIR}/step_independence.py $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR}/networks/*.json --mu all"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(step_independence PROPERTIES LABELS heavy TIMEOUT 1800)
+# Between the integer rolls: at mu 30.6 and 30.8 on the tee network a roller's ray grazes the
+# branch opening's edge and Newton fails at single points of a continuous equilibrium; stepping
+# over them (docs/model.md §7) keeps every spacing on the same path to the same tilt failure.
+add_test(NAME step_independence_between_rolls
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/step_independence.py $<TARGET_FILE:pipeclimb>
+          ${PROJECT_SOURCE_DIR}/networks/tee-run-cap-nps10.json --mu 30.6,30.8,31.0
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(step_independence_between_rolls PROPERTIES LABELS heavy TIMEOUT 600)
+add_test(NAME step_independence_real_pcf
+  COMMAND bash -c "shopt -s nullglob; f=(${PROJECT_SOURCE_DIR}/../shared/data/pcf/*.pcf); [ \${#f[@]} -gt 0 ] || exit 77; exec python3 ${CMAKE_CURRENT_SOURCE_DIR}/step_independence.py $<TARGET_FILE:pipeclimb> \"\${f[@]}\" --mu all"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(step_independence_real_pcf PROPERTIES LABELS heavy TIMEOUT 1800
+                     SKIP_RETURN_CODE 77)

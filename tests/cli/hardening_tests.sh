@@ -97,7 +97,7 @@ json.dump({"format": "pipeclimb-network/1", "pipe": {"nps": "10", "schedule": "4
            "start": {"point_mm": [0, 0, 0], "direction": "+z"},
            "route": [{"type": "pipe", "length_mm": 150}]}, open(sys.argv[1], "w"))
 PY
-run report "$d/short.json" "$ABSNET" --out "$d/rep" --frames 2
+run -t 400 report "$d/short.json" "$ABSNET" --out "$d/rep" --frames 2
 if [ "$RC" -eq 2 ] && grep -q 'too short for the robot' "$d/rep/short/index.html" && [ -f "$d/rep/mpc3-paper/index.html" ] && grep -q INVALID "$d/rep/index.html"; then
   ok report_short_route_error_row
 else fail report_short_route_error_row "$(rc_why 2); $(stderr_flat | cut -c1-300)"; fi
@@ -135,7 +135,12 @@ d=$(fresh_dir signals)
 for sig in INT TERM; do
   (cd "$SRC" && exec "$BIN" report networks/*.json --out "$d/rep$sig" --frames 4) >/dev/null 2>"$d/err$sig" &
   pid=$!
-  sleep 3
+  # Signal it once its temporary folder exists (its handlers are installed by then); a fixed
+  # sleep raced the start-up of a loaded sanitizer build.
+  for _ in $(seq 1 600); do
+    ls -A "$d" | grep -q "^\.rep$sig\.pipeclimb-tmp\." && break
+    sleep 0.1
+  done
   kill -"$sig" "$pid"
   wait "$pid"; rc=$?
   want=$([ "$sig" = INT ] && echo 130 || echo 143)
@@ -146,7 +151,10 @@ done
 no_temps signals_leave_no_temps "$d"
 (cd "$SRC" && exec "$BIN" report networks/*.json --out "$d/repK" --frames 4) >/dev/null 2>&1 &
 pid=$!
-sleep 3
+for _ in $(seq 1 600); do
+  ls -A "$d" | grep -q '^\.repK\.pipeclimb-tmp\.' && break
+  sleep 0.1
+done
 kill -KILL "$pid"; wait "$pid" 2>/dev/null
 if ls -A "$d" | grep -q '^\.repK\.pipeclimb-tmp\.'; then ok sigkill_leaves_a_temporary; else fail sigkill_leaves_a_temporary "nothing to clean: $(ls -A "$d")"; fi
 run render "$ABSNET" --out "$d/repK" --what overview

@@ -397,10 +397,16 @@ det envelope_csv envelope networks/plant-riser-nps10.json --mu 0,45 --csv
 det check_json check networks/plant-riser-nps10.json --mu 0,40,80 --json
 det simulate_json simulate "$NET" --mu 30 --json
 det import_json import tests/pcf/tee-reducer.pcf
-run check networks/plant-riser-nps10.json --mu all --json --jobs 1; cp "$OUT" "$TMP/j1"
-run check networks/plant-riser-nps10.json --mu all --json --jobs 2; cp "$OUT" "$TMP/j2"
-if [ -s "$TMP/j1" ] && cmp -s "$TMP/j1" "$TMP/j2"; then ok deterministic_check_threads
-else fail deterministic_check_threads "--jobs 1 and --jobs 2 differ"; fi
+# Eight rolls, so that both threads take several (all 120 take ~2 min under AddressSanitizer,
+# past the run limit: a time-out is reported as such, not as a difference).
+run check networks/plant-riser-nps10.json --mu 0,15,30,45,60,75,90,105 --json --jobs 1
+rc1=$RC; cp "$OUT" "$TMP/j1"
+run check networks/plant-riser-nps10.json --mu 0,15,30,45,60,75,90,105 --json --jobs 2
+rc2=$RC; cp "$OUT" "$TMP/j2"
+if [ "$rc1" -ne 0 ] || [ "$rc2" -ne 0 ]; then
+  fail deterministic_check_threads "exit $rc1 (--jobs 1), $rc2 (--jobs 2), expected 0"
+elif [ -s "$TMP/j1" ] && cmp -s "$TMP/j1" "$TMP/j2"; then ok deterministic_check_threads
+else fail deterministic_check_threads "--jobs 1 and --jobs 2 differ: $(cmp "$TMP/j1" "$TMP/j2" | head -1)"; fi
 d=$(fresh_dir "sim-csv")
 run simulate "$NET" --mu 30 --csv "$d/a.csv"
 run simulate "$NET" --mu 30 --csv "$d/b.csv"

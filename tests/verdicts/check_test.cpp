@@ -96,19 +96,26 @@ TEST_CASE("contact passes in a straight pipe and branch fails into a tee's branc
     }
   // Into a tee's branch: module A (up) meets the branch opening, as wide as the bore, before
   // the front reaches the turn: nothing holds the body (it rises into the branch), a contact
-  // failure; the branch verdict is not reached. On the mesh wall everywhere (the tee followed
-  // into its branch has no closed form; the mixed wall steps by the mesh tolerance at the joint,
-  // README "Known limits").
+  // failure; the branch verdict is not reached. On the mesh wall everywhere and on the default
+  // mixed wall (the tee followed into its branch meshed, its neighbours analytic: the wall steps
+  // by the mesh tolerance at the joint, where Newton fails at single points and the robot goes on
+  // past them): the same stop, to the located precision.
   {
     Route route(pcf::LoadNetworkFile(
         pipeclimb::testing::SourcePath("tests/networks/tee-into-branch.json")));
     geometry::Bore bore(route);
     WallModel mesh(route, &bore, WallMode::kMesh);
+    WallModel mixed(route, &bore, WallMode::kAuto);
     CheckResult r = Check(route, robot::DefaultRobot(), mesh, {0}, 5.0);
+    CheckResult rm = Check(route, robot::DefaultRobot(), mixed, {0}, 5.0);
     REQUIRE(r.orientations[0].first_failure);
+    REQUIRE(rm.orientations[0].first_failure);
     CHECK(r.orientations[0].first_failure->name() == "contact");
     CHECK(r.orientations[0].first_failure->index == 1);
     CHECK(r.orientations[0].first_failure->s_mm < BranchStop(route, robot::DefaultRobot()));
+    CHECK(rm.orientations[0].first_failure->name() == "contact");
+    CHECK_THAT(rm.orientations[0].first_failure->s_mm,
+               Catch::Matchers::WithinAbs(r.orientations[0].first_failure->s_mm, 0.05));
   }
   // Where the branch turn comes first (the robot's front reaches it), branch fails there.
   {
