@@ -323,6 +323,10 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
         hi_followed = true;
       }
     }
+    // A change of contact is a kink of the robot's path, not a jump: a bracket end reached by a
+    // long step that lands on another equilibrium (the path left and came back within the step)
+    // is solved again from the pose just before it.
+    if (hi_followed && !Continuous(lo, lo.pose.dof, hi)) hi_followed = false;
     if (!hi_followed) {
       auto got = advance(lo, hi.s, before ? &*before : nullptr);
       if (!got) return std::nullopt;

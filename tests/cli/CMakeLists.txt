@@ -14,10 +14,12 @@ add_test(NAME step_independence
 set_tests_properties(step_independence PROPERTIES LABELS heavy TIMEOUT 1800)
 # Between the integer rolls: at mu 30.6 and 30.8 on the tee network a roller's ray grazes the
 # branch opening's edge and Newton fails at single points of a continuous equilibrium; stepping
-# over them (docs/model.md §7) keeps every spacing on the same path to the same tilt failure.
+# over them (docs/model.md §7) keeps every spacing on the same path to the same tilt failure. At
+# 106.5 the body slides off the centred equilibrium, which reappears 28 mm on: a contact change
+# bracketed by a long step must not land on it (the chassis margin was 14.21 at 1 mm, 14.63 at 5).
 add_test(NAME step_independence_between_rolls
   COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/step_independence.py $<TARGET_FILE:pipeclimb>
-          ${PROJECT_SOURCE_DIR}/networks/tee-run-cap-nps10.json --mu 30.6,30.8,31.0
+          ${PROJECT_SOURCE_DIR}/networks/tee-run-cap-nps10.json --mu 30.6,30.8,31.0,106.5
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(step_independence_between_rolls PROPERTIES LABELS heavy TIMEOUT 600)
 add_test(NAME step_independence_real_pcf
