@@ -240,7 +240,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
           bool went_on = false;
           for (double d = 0.5 * kLocateMm; !w.pose.balanced && d <= 4 * kLocateMm; d *= 2) {
             Sample v;
-            v.s = std::min(c.s + d, route.length());
+            v.s = std::min(c.s + d, b);  // never past the traverse's end
             v.epoch = snaps;
             v.pose = solver.Solve(v.s, mu_deg, lo.pose.dof, nullptr, /*wide=*/true);
             v.m = Margins(route, robot, v.pose, branch_s);
