@@ -241,7 +241,7 @@ bool Converged(const Vec4& r) {
 }  // namespace
 
 struct PoseSolver::Roll {
-  Roll(const WallModel& wall, const robot::Robot& robot, double mu, double s_body) : deg(mu) {
+  Roll(const WallModel& wall, const robot::Robot& robot, double mu, double s_body) {
     for (int i = 0; i < 3; ++i) {
       const double a = units::Rad(mu + 120.0 * i);
       c[i] = std::cos(a);
@@ -250,7 +250,6 @@ struct PoseSolver::Roll {
     for (size_t k = 0; k < robot.roller_offsets_mm.size(); ++k)
       fitting[k] = wall.FittingAt(s_body + robot.roller_offsets_mm[k]);
   }
-  double deg;
   std::array<double, 3> c, s;
   std::array<int, kMaxRollers> fitting{};  ///< where each roller's rays start (its route position)
 };

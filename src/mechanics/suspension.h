@@ -133,7 +133,7 @@ class PoseSolver {
 
  private:
   struct Eval;
-  struct Roll;  // the roll and its module angles' cosines and sines, computed once per solve
+  struct Roll;  // per solve: the module angles' cosines and sines, each roller's fitting
   Eval Evaluate(const network::Pose& pose, const Roll& roll, const BodyDof& dof) const;
   PoseState Finish(const network::Pose& pose, double mu_deg, const Eval& e, bool balanced) const;
   const network::Route& route_;

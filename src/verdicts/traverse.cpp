@@ -180,11 +180,11 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
   // known ones for the searches.
   SolverWarm warm;
   int snaps = 0;
-  auto solve = [&](double s, const BodyDof& guess, SolverWarm* w) {
+  auto solve = [&](double s, const BodyDof& guess, SolverWarm* w, bool wide = false) {
     Sample x;
     x.s = s;
     x.epoch = snaps;
-    x.pose = solver.Solve(s, mu_deg, guess, w, /*wide=*/false);
+    x.pose = solver.Solve(s, mu_deg, guess, w, wide);
     x.m = Margins(route, robot, x.pose, branch_s);
     ++T.poses;
     return x;
@@ -224,12 +224,8 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
         if (!c.pose.balanced || jumped) {
           // The equilibrium the robot followed ends here: it moves to the nearest one that holds
           // it, if any (a snap), and goes on from there.
-          Sample w;
-          w.s = c.s;
           SolverWarm cold;
-          w.pose = solver.Solve(c.s, mu_deg, lo.pose.dof, &cold, /*wide=*/true);
-          w.m = Margins(route, robot, w.pose, branch_s);
-          ++T.poses;
+          Sample w = solve(c.s, lo.pose.dof, &cold, /*wide=*/true);
           // A jump the wide search does not better: the equilibrium the solve landed on.
           if (jumped && !w.pose.balanced) w = c;
           // Newton failing at one point is no fall: where the wall has a kink under a roller (a
@@ -239,12 +235,9 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
           // equilibrium (no snap).
           bool went_on = false;
           for (double d = 0.5 * kLocateMm; !w.pose.balanced && d <= 4 * kLocateMm; d *= 2) {
-            Sample v;
-            v.s = std::min(c.s + d, b);  // never past the traverse's end
-            v.epoch = snaps;
-            v.pose = solver.Solve(v.s, mu_deg, lo.pose.dof, nullptr, /*wide=*/true);
-            v.m = Margins(route, robot, v.pose, branch_s);
-            ++T.poses;
+            const double sv = std::min(c.s + d, b);  // never past the traverse's end
+            if (sv <= c.s) break;
+            Sample v = solve(sv, lo.pose.dof, nullptr, /*wide=*/true);
             if (v.pose.balanced && v.ok() && Continuous(lo, lo.pose.dof, v)) {
               consider(v);
               if (v.s >= target) return v;
