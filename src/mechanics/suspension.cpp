@@ -256,6 +256,7 @@ struct PoseSolver::Roll {
 
 PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& roll,
                                       const BodyDof& dof) const {
+  evaluations_.fetch_add(1, std::memory_order_relaxed);
   Eval e;
   const network::Frame& f = pose.f;
   // The body frame: the route frame turned about omega = tilt_e1 e2 - tilt_e2 e1, which takes t
@@ -343,10 +344,16 @@ PoseState PoseSolver::Finish(const network::Pose& pose, double mu_deg, const Eva
   st.dof.delta_e1 = st.delta_e1 = d.dot(pose.f.e1);
   st.dof.delta_e2 = st.delta_e2 = d.dot(pose.f.e2);
   const Vec3& a = e.body.t;
-  st.dof.tilt_e1 = std::atan2(a.dot(pose.f.e1), a.dot(pose.f.t));
-  st.dof.tilt_e2 = std::atan2(a.dot(pose.f.e2), a.dot(pose.f.t));
-  st.tilt_e1_deg = units::Deg(st.dof.tilt_e1);
-  st.tilt_e2_deg = units::Deg(st.dof.tilt_e2);
+  // The tilt: the inverse of Evaluate's turn (the axis a = cos|tau| t + sin|tau| tau/|tau| across
+  // it), so that the dof gives this pose back to rounding; the records' tilts towards e1 and e2
+  // are the axis's angles in the planes (t, e1) and (t, e2).
+  const double a1 = a.dot(pose.f.e1), a2 = a.dot(pose.f.e2), at = a.dot(pose.f.t);
+  const double across = std::hypot(a1, a2);
+  const double tilt = std::atan2(across, at);
+  st.dof.tilt_e1 = across > 0 ? tilt * a1 / across : 0.0;
+  st.dof.tilt_e2 = across > 0 ? tilt * a2 / across : 0.0;
+  st.tilt_e1_deg = units::Deg(std::atan2(a1, at));
+  st.tilt_e2_deg = units::Deg(std::atan2(a2, at));
   // Chassis: nonagon corners between the modules, at both ends and the middle, in the body frame.
   double clear = kInf;
   const int sides = robot_.chassis_sides;

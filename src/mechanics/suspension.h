@@ -16,6 +16,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -130,6 +131,9 @@ class PoseSolver {
   const network::Route& route() const { return route_; }
   const robot::Robot& robot() const { return robot_; }
   const WallModel& wall() const { return wall_; }
+  /// Balance evaluations so far (every body position tried, by every thread): the work measure
+  /// the benchmarks report beside the time.
+  long Evaluations() const { return evaluations_.load(std::memory_order_relaxed); }
 
  private:
   struct Eval;
@@ -139,6 +143,7 @@ class PoseSolver {
   const network::Route& route_;
   const robot::Robot& robot_;
   const WallModel& wall_;
+  mutable std::atomic<long> evaluations_{0};
 };
 
 }  // namespace pipeclimb::mechanics
