@@ -48,6 +48,24 @@ double BranchStop(const network::Route& route, const robot::Robot& robot);
 Traversal Traverse(const network::Route& route, const robot::Robot& robot,
                    const mechanics::PoseSolver& solver, double mu_deg, double step_mm);
 
+/// The route's mirror symmetry (docs/model.md §7): when the centre line, every bend, tee branch
+/// and eccentric reducer's offset and gravity lie in one plane (a vertical one), and the wall is
+/// the analytic one, the robot at roll mu and at roll 2 beta - mu (beta: the plane's angle from
+/// e1 in the route frame, the same all along a planar route) are mirror images: the same margins,
+/// the poses reflected, modules B and C exchanged (for mu = 0). Returns 2 beta in [0, 360)
+/// degrees (the reflection across the pipe), or nothing when the route has no such plane.
+std::optional<double> MirrorSum(const network::Route& route, const robot::Robot& robot,
+                                const mechanics::WallModel& wall);
+
+/// The roll that mirrors mu (in [0, 120)), given MirrorSum's value.
+double MirrorRoll(double mirror_sum_deg, double mu_deg);
+
+/// The traverse at roll MirrorRoll(sum, t.mu_deg), from t's by reflection: each reported pose is
+/// the reflected one, solved again at its reflected position (its residuals recomputed there), its
+/// margins recomputed; events carry the mirrored module.
+Traversal MirroredTraversal(const Traversal& t, double mirror_sum_deg,
+                            const mechanics::PoseSolver& solver);
+
 /// The stations of an envelope of this traverse: the display stations within its reach (before
 /// the first failure), its located changes of contact and each check's located extreme, sorted.
 std::vector<double> ReachedStations(const Traversal& t, const std::vector<double>& display);

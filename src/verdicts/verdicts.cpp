@@ -381,8 +381,27 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
                                         : std::max(1u, std::thread::hardware_concurrency());
   if (wall.UsesMesh()) threads = 1;
   auto traverse = [&](double mu) { return Traverse(route, robot, solver, mu, step_mm); };
+  // A route with a mirror plane: of two asked rolls that mirror each other, the first asked is
+  // traversed, the other reflected from it (traverse.h MirrorSum).
+  const std::optional<double> mirror = MirrorSum(route, robot, wall);
+  std::vector<int> mirror_of(mus.size(), -1);
+  std::vector<size_t> direct;
+  for (size_t k = 0; k < mus.size(); ++k) {
+    if (mirror) {
+      const double want = MirrorRoll(*mirror, mus[k]);
+      for (size_t j : direct)
+        if (std::abs(mus[j] - want) < 1e-9 && std::abs(mus[j] - mus[k]) > 1e-9) {
+          mirror_of[k] = static_cast<int>(j);
+          break;
+        }
+    }
+    if (mirror_of[k] < 0) direct.push_back(k);
+  }
   std::vector<Traversal> runs(mus.size());
-  Parallel(mus.size(), threads, [&](size_t k) { runs[k] = traverse(mus[k]); });
+  Parallel(direct.size(), threads, [&](size_t k) { runs[direct[k]] = traverse(mus[direct[k]]); });
+  Parallel(mus.size(), threads, [&](size_t k) {
+    if (mirror_of[k] >= 0) runs[k] = MirroredTraversal(runs[mirror_of[k]], *mirror, solver);
+  });
 
   CheckResult r;
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
@@ -497,6 +516,8 @@ CheckResult Check(const network::Route& route, const robot::Robot& robot, const 
     }
   }
   std::sort(r.pass_band_deg.begin(), r.pass_band_deg.end());
+
+  r.evaluations = solver.Evaluations();
 
   // ---- The recommendation: the passing orientation whose smallest normalised margin is largest;
   // ties (within 1e-6: e.g. the riser's traction, the same at every roll) broken by the next

@@ -118,6 +118,7 @@ struct CheckResult {
       recommended_mu_deg;  ///< largest smallest normalised margin of those that pass
   std::string mu_zero;     ///< what mu = 0 means on this route
   int poses = 0;           ///< poses solved, band boundaries included
+  long evaluations = 0;    ///< balance evaluations of those solves (the work, for benchmarks)
   /// pass: every orientation asked passes; partial: some do; fail: none.
   std::string_view Overall() const;
   bool Failed(bool strict) const;

@@ -264,3 +264,98 @@ TEST_CASE("A tightened stroke gives a pass band with located edges", "[analysis]
     }
   }
 }
+
+TEST_CASE("A route in a vertical plane: mirrored rolls are reflections of each other",
+          "[analysis][check][mirror]") {
+  const robot::Robot robot = robot::DefaultRobot();
+  SECTION("the paper network: mu and -mu, each traversed and reflected") {
+    Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath("networks/mpc3-paper.json")));
+    WallModel wall(route, nullptr, WallMode::kAuto);
+    PoseSolver solver(route, robot, wall);
+    const auto sum = MirrorSum(route, robot, wall);
+    REQUIRE(sum);
+    CHECK(*sum == Approx(0).margin(1e-9));  // e1 is the first bend's inward normal, in the plane
+    for (double mu : {7.0, 23.0, 41.0}) {
+      const double mirror = MirrorRoll(*sum, mu);
+      CHECK(mirror == Approx(120 - mu));
+      const Traversal t = Traverse(route, robot, solver, mu, 5.0);
+      const Traversal m = MirroredTraversal(t, *sum, solver);
+      const Traversal d = Traverse(route, robot, solver, mirror, 5.0);  // solved directly
+      INFO("mu " << mu);
+      CHECK(m.mu_deg == Approx(mirror));
+      CHECK(m.complete == d.complete);
+      CHECK(m.reach_s == Approx(d.reach_s).margin(kLocateMm));
+      for (int c = 0; c < kCheckCount; ++c) {
+        INFO("check " << c);
+        REQUIRE(m.worst[c].pose.has_value() == d.worst[c].pose.has_value());
+        if (!d.worst[c].pose) continue;
+        CHECK(m.worst[c].margin == Approx(d.worst[c].margin).margin(1e-3));
+        CHECK(m.worst[c].margins[static_cast<CheckKind>(c)] ==
+              Approx(d.worst[c].margin).margin(1e-3));
+        const PoseState& p = *m.worst[c].pose;
+        // The reflected pose is an equilibrium at the mirrored roll (residuals recomputed there)
+        // and the one the direct solve finds at the same station.
+        CHECK(p.force_residual_n <= 1e-6);
+        CHECK(p.moment_residual_nmm <= 1e-6);
+        const PoseState q = solver.Solve(p.s, mirror, p.dof);
+        REQUIRE(q.balanced);
+        CHECK(q.delta_e1 == Approx(p.delta_e1).margin(1e-5));
+        CHECK(q.delta_e2 == Approx(p.delta_e2).margin(1e-5));
+        CHECK(q.tilt_e1_deg == Approx(p.tilt_e1_deg).margin(1e-5));
+        CHECK(q.tilt_e2_deg == Approx(p.tilt_e2_deg).margin(1e-5));
+        for (int i = 0; i < 3; ++i) {
+          CHECK(q.modules[i].c_front == Approx(p.modules[i].c_front).margin(1e-5));
+          CHECK(q.modules[i].c_rear == Approx(p.modules[i].c_rear).margin(1e-5));
+        }
+        // Against the original pose: the offset across the plane changes sign, along it stays.
+        const PoseState& o = *t.worst[c].pose;
+        CHECK(p.s == o.s);
+        CHECK(p.delta_e1 == Approx(o.delta_e1).margin(1e-9));
+        CHECK(p.delta_e2 == Approx(-o.delta_e2).margin(1e-9));
+      }
+      REQUIRE(m.events.size() == t.events.size());
+    }
+    // check over a mirror pair (the second reflected) and over each alone (both solved).
+    const CheckResult pair = Check(route, robot, wall, {10, 110}, 5.0);
+    const CheckResult alone = Check(route, robot, wall, {110}, 5.0);
+    for (size_t c = 0; c < alone.orientations[0].checks.size(); ++c) {
+      INFO("check " << c);
+      CHECK(pair.orientations[1].checks[c].margin ==
+            Approx(alone.orientations[0].checks[c].margin).margin(1e-3));
+      CHECK(pair.orientations[1].checks[c].status == alone.orientations[0].checks[c].status);
+    }
+    CHECK(pair.orientations[1].poses < alone.orientations[0].poses / 10);
+  }
+  SECTION("a horizontal straight whose mu = 0 points across it: the plane is e1's normal") {
+    Route route(network::ReadNetwork(
+        R"({"format": "pipeclimb-network/1", "pipe": {"id_mm": 276},
+            "start": {"point_mm": [0, 0, 0], "direction": "+x", "up": "+y"},
+            "route": [{"type": "pipe", "length_mm": 1500}]})",
+        "h.json"));
+    WallModel wall(route, nullptr, WallMode::kAuto);
+    PoseSolver solver(route, robot, wall);
+    const auto sum = MirrorSum(route, robot, wall);
+    REQUIRE(sum);
+    CHECK(*sum == Approx(180).margin(1e-9));  // 2 x 90°: mu and 180° - mu (= 60° - mu mod 120)
+    CHECK(MirrorRoll(*sum, 10) == Approx(50));
+    const Traversal a = Traverse(route, robot, solver, 10, 5.0);
+    const Traversal b = Traverse(route, robot, solver, 50, 5.0);
+    const Traversal m = MirroredTraversal(a, *sum, solver);
+    for (int c = 0; c < kCheckCount; ++c)
+      if (b.worst[c].pose) {
+        CHECK(m.worst[c].margin == Approx(b.worst[c].margin).margin(1e-6));
+        CHECK(m.worst[c].pose->delta_e1 == Approx(b.worst[c].pose->delta_e1).margin(1e-6));
+        CHECK(m.worst[c].pose->delta_e2 == Approx(b.worst[c].pose->delta_e2).margin(1e-6));
+      }
+  }
+  SECTION("routes in three dimensions, or a tee's branch out of the plane, have none") {
+    for (const char* net : {"networks/plant-riser-nps10.json", "networks/tee-run-cap-nps10.json"}) {
+      Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath(net)));
+      std::unique_ptr<geometry::Bore> bore;
+      if (WallModel::NeedsMesh(route, WallMode::kAuto))
+        bore = std::make_unique<geometry::Bore>(route);
+      WallModel wall(route, bore.get(), WallMode::kAuto);
+      CHECK_FALSE(MirrorSum(route, robot, wall));
+    }
+  }
+}
