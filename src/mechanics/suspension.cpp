@@ -229,6 +229,11 @@ using Vec4 = Eigen::Vector4d;
 // Unknowns scaled to mm: the tilts times a lever of 100 mm; residuals to N: moments over it.
 constexpr double kLever = 100;
 constexpr double kFamilyTol = 1e-6;
+constexpr double kLoadedN = 1e-6;  // a contact force above Newton's noise
+// The family's directions: those the balance resists less than a thousandth as much as its
+// stiffest (a family seen from its end resists a little along the end's contact; balancing
+// again decides, and a move that does not lessen the tilt is not taken).
+constexpr double kSoftRatio = 1e-3;
 Vec4 ToQ(const BodyDof& d) {
   return {d.delta_e1, d.delta_e2, kLever * d.tilt_e1, kLever * d.tilt_e2};
 }
@@ -255,7 +260,8 @@ struct PoseSolver::Roll {
 };
 
 PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& roll,
-                                      const BodyDof& dof) const {
+                                      const BodyDof& dof,
+                                      const std::array<uint32_t, 3>* lifted) const {
   evaluations_.fetch_add(1, std::memory_order_relaxed);
   Eval e;
   const network::Frame& f = pose.f;
@@ -307,6 +313,9 @@ PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& rol
       }
       rim_store[nr++] = {on, d_on};
     }
+    if (lifted)
+      for (size_t k = 0; k < xs.size(); ++k)
+        if ((*lifted)[i] >> k & 1) wall[k] = kInf;
     e.mods[i] = SolveModule(robot_, wall, std::span<const RimProbe>(rim_store.data(), nr));
     // Each contact's wall force -N_k u_i acts on the line through it along u_i, which meets the
     // body axis at x_k a: its moment about the centre is x_k a x (-N_k u_i).
@@ -381,13 +390,14 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   const double max_offset = pose.bore_radius, max_tilt = kLever * 0.5;
   const Roll roll(wall_, robot_, mu_deg, pose.s);
   auto eval = [&](const Vec4& q) { return Evaluate(pose, roll, ToDof(q)); };
-  auto jacobian = [&](const Vec4& q, const Eval& at) {
+  auto jacobian = [&](const Vec4& q, const Eval& at,
+                      const std::array<uint32_t, 3>* lifted = nullptr) {
     Eigen::Matrix4d J;
     for (int j = 0; j < 4; ++j) {
       Vec4 qh = q;
       const double h = 1e-6 * (1 + std::abs(q[j]));
       qh[j] += h;
-      J.col(j) = (Scaled(eval(qh).r) - Scaled(at.r)) / h;
+      J.col(j) = (Scaled(Evaluate(pose, roll, ToDof(qh), lifted).r) - Scaled(at.r)) / h;
     }
     return J;
   };
@@ -533,24 +543,53 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
   if (ok) {
     // A bar resists the body's tilt about the axis a x u_i only when it rests on two supports or
     // on a stop; with fewer than two such bars some tilt is unresisted.
+    // A support counts when it carries load: a roller touching with no force (where the body
+    // turning along the family lifts it) bounds the family on one side only.
     int resisting = 0;
-    for (const ModuleState& m : e.mods)
-      resisting += m.Supports() >= 2 || m.stop_front_n > 0 || m.stop_rear_n > 0;
+    for (const ModuleState& m : e.mods) {
+      int loaded = 0;
+      for (int k = 0; k < m.rollers; ++k) loaded += m.roller_n[k] > kLoadedN;
+      for (int j = 0; j < m.rims; ++j) loaded += m.rim_n[j] > kLoadedN;
+      resisting += loaded >= 2 || m.stop_front_n > kLoadedN || m.stop_rear_n > kLoadedN;
+    }
     const bool suspect = neutral_seen || resisting < 2;
     for (int pass = 0; pass < 4 && suspect; ++pass) {
-      const Eigen::Matrix4d Jf = jacobian(q_end, e);
+      // A roller touching without load leaves the family open on the side that lifts it, which
+      // a difference towards the wall does not see: the family's directions are those of the
+      // balance without it (balancing again puts it back where the body presses it).
+      std::array<uint32_t, 3> lifted{};
+      bool any_lifted = false;
+      for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < e.mods[i].rollers; ++k)
+          if ((e.mods[i].touching >> k & 1) && !(e.mods[i].roller_n[k] > kLoadedN)) {
+            lifted[i] |= 1u << k;
+            any_lifted = true;
+          }
+      const Eigen::Matrix4d Jf = jacobian(q_end, e, any_lifted ? &lifted : nullptr);
       const Eigen::JacobiSVD<Eigen::Matrix4d> svd(Jf, Eigen::ComputeFullU | Eigen::ComputeFullV);
       const Vec4 sv = svd.singularValues();
       Vec4 dq = Vec4::Zero();
       for (int i = 0; i < 4; ++i)
-        if (!(sv[i] > 1e-6 * sv[0])) {
+        if (!(sv[i] > kSoftRatio * sv[0])) {
           const Vec4 v = svd.matrixV().col(i);
           dq -= v * v.dot(q_end);
         }
       if (dq.norm() < kFamilyTol) break;
       Eval moved;
       const Vec4 projected = q_end + dq;
+      const Vec4 q_before = q_end;
+      const Eigen::Matrix4d j_before = j_end;
+      const SolverWarm warm_before = warm ? *warm : SolverWarm{};
       if (!newton(projected, Jf, false, &moved)) break;
+      // Where a change of contact bounds the family (a roller meets the wall as the body turns
+      // along it), the projection can land past its end, and balancing again then finds a
+      // member no less tilted (elsewhere along the family, or another one): keep the one before.
+      if (!(q_end.norm() < q_before.norm())) {
+        q_end = q_before;
+        j_end = j_before;
+        if (warm) *warm = warm_before;
+        break;
+      }
       e = std::move(moved);
       // Balancing again moved the body off the projected point by less than the tolerance: it
       // is on the family there, and its member nearest the centred body (no fresh pass needed).

@@ -138,7 +138,9 @@ class PoseSolver {
  private:
   struct Eval;
   struct Roll;  // per solve: the module angles' cosines and sines, each roller's fitting
-  Eval Evaluate(const network::Pose& pose, const Roll& roll, const BodyDof& dof) const;
+  /// `lifted`: per module, rollers taken off the wall (bit k: roller k cannot touch), or none.
+  Eval Evaluate(const network::Pose& pose, const Roll& roll, const BodyDof& dof,
+                const std::array<uint32_t, 3>* lifted = nullptr) const;
   PoseState Finish(const network::Pose& pose, double mu_deg, const Eval& e, bool balanced) const;
   const network::Route& route_;
   const robot::Robot& robot_;
