@@ -127,6 +127,67 @@ BodyDof Between(const Sample& l, const Sample& r, double s) {
   return {};
 }
 
+// What a stretch of route between two constant stretches looks like to the robot, in the route
+// frame at its start: every segment any probe can reach (kind, extent, bore, bend, directions),
+// gravity, the stations where events fall, where the traverse ends. Two stretches with equal
+// descriptions (to rounding) and equal arrival states give the same traverse.
+struct SectionKey {
+  std::vector<double> v;
+  bool valid = false;
+  bool Matches(const SectionKey& o, size_t geometry) const {
+    if (!valid || !o.valid || v.size() != o.v.size()) return false;
+    for (size_t i = 0; i < v.size(); ++i) {
+      // Geometry to rounding; the arrival pose (the rest: offsets, and tilts times a 100 mm
+      // lever) to 1e-4 mm: where nothing resists a direction, poses solved from different
+      // guesses differ by up to ~2e-5 mm along it (the least-tilted member is taken to 1e-6 per
+      // pass); a hundredth of the records' last digit.
+      const double tol = i < geometry ? 1e-9 * (1 + std::abs(v[i])) : 1e-4;
+      if (!(std::abs(v[i] - o.v[i]) <= tol)) return false;
+    }
+    return true;
+  }
+};
+
+SectionKey GeometryKey(const network::Route& route, double s0, double s1, double x_lo, double x_hi,
+                       const std::vector<double>& ev, size_t k0, size_t k1, double end_s) {
+  SectionKey key;
+  const network::Frame F = route.At(s0).f;
+  auto local = [&](const Vec3& w) {
+    key.v.push_back(F.t.dot(w));
+    key.v.push_back(F.e1.dot(w));
+    key.v.push_back(F.e2.dot(w));
+  };
+  local(Vec3::UnitZ());
+  const double lo = std::max(0.0, s0 + x_lo - 1), hi = std::min(route.length(), s1 + x_hi + 1);
+  key.v.push_back(s1 - s0);
+  key.v.push_back(end_s - s0 < hi - s0 ? end_s - s0 : -1);
+  key.v.push_back(lo - s0);
+  key.v.push_back(hi - s0);
+  for (size_t j = k0; j <= k1; ++j) key.v.push_back(ev[j] - s0);
+  const auto& fits = route.network().fittings;
+  for (int i = route.SegmentAt(lo); i < static_cast<int>(route.segments().size()); ++i) {
+    const Segment& sg = route.segments()[i];
+    if (sg.s0 > hi) break;
+    const FittingType t = fits[sg.fitting].type();
+    if (t != FittingType::kPipe && t != FittingType::kElbow && t != FittingType::kBend)
+      return key;  // only pipes and bends are compared
+    const bool arc = sg.kind == Segment::Kind::kArc;
+    key.v.push_back(arc ? 1 : 0);
+    // A straight's extent within the reach; a bend whole.
+    key.v.push_back((arc ? sg.s0 : std::max(sg.s0, lo)) - s0);
+    key.v.push_back((arc ? sg.s0 + sg.length : std::min(sg.s0 + sg.length, hi)) - s0);
+    key.v.push_back(sg.r0);
+    key.v.push_back(sg.r1);
+    key.v.push_back(arc ? sg.radius : 0);
+    key.v.push_back(arc ? sg.angle_rad : 0);
+    local(sg.f0.t);
+    local(sg.f0.e1);
+    if (arc) local(sg.normal0);
+  }
+  key.valid = true;
+  return key;
+}
+
 }  // namespace
 
 double BranchStop(const network::Route& route, const robot::Robot& robot) {
@@ -137,7 +198,7 @@ double BranchStop(const network::Route& route, const robot::Robot& robot) {
 }
 
 Traversal Traverse(const network::Route& route, const robot::Robot& robot, const PoseSolver& solver,
-                   double mu_deg, double step_mm) {
+                   double mu_deg, double step_mm, bool reuse_sections) {
   Traversal T;
   T.mu_deg = mu_deg;
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
@@ -469,17 +530,97 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     p1_after_constant = across_constant;
   };
 
+  // Sections: the stretches between constant ones. A section that looks to the robot as an
+  // earlier one did (the same pipes and bends in the same frame and gravity, within reach of
+  // every probe) and that it enters in the same state is traversed as that one was: the same
+  // changes of contact, the same poses shifted along the route, nothing worse than that one
+  // already reported (equal margins keep the first). The robot's state after it is solved again
+  // at the shifted stations from the remembered poses (docs/model.md §7).
+  struct Memo {
+    SectionKey key;
+    size_t geometry = 0;               // key.v's geometric part
+    std::vector<ContactEvent> events;  // s from the section's start
+    int snaps = 0;
+    double h = 0;
+    bool p1_after_constant = false;
+    std::array<double, 2> s{};  // the last two poses, from the section's start
+    std::array<BodyDof, 2> dof{};
+    std::array<int, 2> epoch{};  // from the snaps before the section
+  };
+  std::vector<Memo> memo;
+  std::vector<char> constant(ev.size() > 0 ? ev.size() - 1 : 0);
+  for (size_t k = 0; k + 1 < ev.size(); ++k)
+    constant[k] = ConstantRegion(route, ev[k] + x_lo + 1e-6, ev[k + 1] + x_hi - 1e-6);
   step_to(a, false);
-  for (size_t k = 0; k + 1 < ev.size() && !stopped; ++k) {
-    const double lo = ev[k], hi = ev[k + 1];
-    if (ConstantRegion(route, lo + x_lo + 1e-6, hi + x_hi - 1e-6)) {
-      step_to(hi, true);
+  for (size_t k = 0; k + 1 < ev.size() && !stopped;) {
+    if (constant[k]) {
+      step_to(ev[k + 1], true);
+      ++k;
       continue;
     }
-    for (double s = lo; s < hi && !stopped;) {
-      s = hi - s < 1.25 * h ? hi : s + h;
-      step_to(s, false);
+    size_t kend = k;
+    while (kend + 1 < ev.size() && !constant[kend]) ++kend;
+    const double s0 = ev[k];
+    // Arrived across a constant stretch: the spacing starts again at step_mm (the margins bend
+    // where the stretch ends), and the state is the pose there (at both its ends).
+    if (p1_after_constant) h = step_mm;
+    Memo here;
+    if (reuse_sections && p1 && p2 && p1_after_constant && p1->pose.balanced && p2->pose.balanced) {
+      here.key = GeometryKey(route, s0, ev[kend], x_lo, x_hi, ev, k, kend, b);
+      here.geometry = here.key.v.size();
+      for (const Sample* x : {&*p1, &*p2})
+        for (double d : {x->pose.dof.delta_e1, x->pose.dof.delta_e2, 100 * x->pose.dof.tilt_e1,
+                         100 * x->pose.dof.tilt_e2})
+          here.key.v.push_back(d);
+      here.key.v.push_back(p1->epoch - p2->epoch);
     }
+    const Memo* seen_before = nullptr;
+    for (const Memo& m : memo)
+      if (m.geometry == here.geometry && m.key.Matches(here.key, here.geometry)) seen_before = &m;
+    if (seen_before) {
+      const Memo& m = *seen_before;
+      // The state after it, at the shifted stations (each an equilibrium there, or no replay).
+      SolverWarm w = warm;
+      std::array<Sample, 2> q;
+      bool same = true;
+      for (int j = 1; j >= 0 && same; --j) {
+        q[j] = solve(s0 + m.s[j], m.dof[j], &w);
+        q[j].epoch = snaps + m.epoch[j];
+        same = q[j].pose.balanced && q[j].ok() && Distance(q[j].pose.dof, m.dof[j]) < 1e-6;
+      }
+      if (same) {
+        for (const ContactEvent& e : m.events) T.events.push_back({s0 + e.s_mm, e.module, e.what});
+        snaps += m.snaps;
+        warm = w;
+        h = m.h;
+        p1_after_constant = m.p1_after_constant;
+        p2 = std::move(q[1]);
+        p1 = std::move(q[0]);
+        k = kend;
+        continue;
+      }
+    }
+    const size_t events0 = T.events.size();
+    const int snaps0 = snaps;
+    for (size_t j = k; j < kend && !stopped; ++j) {
+      const double lo = ev[j], hi = ev[j + 1];
+      for (double s = lo; s < hi && !stopped;) {
+        s = hi - s < 1.25 * h ? hi : s + h;
+        step_to(s, false);
+      }
+    }
+    if (!stopped && here.key.valid && p1 && p2) {
+      for (size_t j = events0; j < T.events.size(); ++j)
+        here.events.push_back({T.events[j].s_mm - s0, T.events[j].module, T.events[j].what});
+      here.snaps = snaps - snaps0;
+      here.h = h;
+      here.p1_after_constant = p1_after_constant;
+      here.s = {p1->s - s0, p2->s - s0};
+      here.dof = {p1->pose.dof, p2->pose.dof};
+      here.epoch = {p1->epoch - snaps0, p2->epoch - snaps0};
+      memo.push_back(std::move(here));
+    }
+    k = kend;
   }
   if (!stopped) {
     T.complete = true;

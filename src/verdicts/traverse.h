@@ -44,9 +44,12 @@ struct Traversal {
 /// robot's front reaches the turn (+inf: no such turn).
 double BranchStop(const network::Route& route, const robot::Robot& robot);
 
-/// The traverse of one orientation.
+/// The traverse of one orientation. `reuse_sections`: a section (the stretch between two
+/// constant ones) that the robot meets as it met an earlier one, in the same state, is taken
+/// from that one (docs/model.md §7); false solves every section (the tests' reference).
 Traversal Traverse(const network::Route& route, const robot::Robot& robot,
-                   const mechanics::PoseSolver& solver, double mu_deg, double step_mm);
+                   const mechanics::PoseSolver& solver, double mu_deg, double step_mm,
+                   bool reuse_sections = true);
 
 /// The route's mirror symmetry (docs/model.md §7): when the centre line, every bend, tee branch
 /// and eccentric reducer's offset and gravity lie in one plane (a vertical one), and the wall is

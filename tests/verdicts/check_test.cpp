@@ -359,3 +359,75 @@ TEST_CASE("A route in a vertical plane: mirrored rolls are reflections of each o
     }
   }
 }
+
+namespace {
+// The benchmark's plant line in small: long-radius NPS 10 elbows that turn the line across, up,
+// down and back, joined by 1.6 m straights.
+Route PlantLine(int elbows) {
+  std::string json = R"({"format": "pipeclimb-network/1", "pipe": {"nps": "10", "schedule": "40"},
+      "start": {"point_mm": [0, 0, 1000], "direction": "+x"}, "route": [)";
+  const char* turns[] = {"+y", "+x", "+z", "+x", "-y", "+x", "-z", "+x"};
+  for (int i = 0; i <= elbows; ++i) {
+    json += R"({"type": "pipe", "length_mm": 1600})";
+    if (i < elbows)
+      json += std::string(R"(, {"type": "elbow", "angle_deg": 90, "radius": "long", "toward": ")") +
+              turns[i % 8] + R"("}, )";
+  }
+  return Route(network::ReadNetwork(json + "]}", "line.json"));
+}
+}  // namespace
+
+TEST_CASE("A family of equilibria that a roller meeting the wall bounds: no chatter",
+          "[analysis][check][family]") {
+  // Into the descending elbow (route[12]) at mu 78..91, two modules ride on their middle rollers
+  // (a tilt nothing resists) and the family ends where an end roller of a third meets the wall
+  // without load. Before its directions were found with that roller off the wall (and a pass was
+  // kept only when it lessened the tilt), solves from neighbouring guesses landed on different
+  // members: at mu 83 the traverse reported 948 snaps to "the next equilibrium" and 1030 changes
+  // of contact (9041 poses); each roll now follows one equilibrium through.
+  const Route route = PlantLine(7);
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  const robot::Robot robot = robot::DefaultRobot();
+  PoseSolver solver(route, robot, wall);
+  for (double mu = 78; mu < 92; mu += 1) {
+    INFO("mu " << mu);
+    const Traversal t = Traverse(route, robot, solver, mu, 5.0);
+    CHECK(t.complete);
+    int snaps = 0;
+    for (const auto& e : t.events) snaps += e.module < 0;
+    CHECK(snaps == 0);
+    CHECK(t.events.size() < 100);
+  }
+}
+
+TEST_CASE("A section met again in the same state is the section met before",
+          "[analysis][check][sections]") {
+  // Twelve elbows that turn the line across, up, down and back (the benchmark's plant line in
+  // small): most sections repeat one met before. Traversed reusing them and solving every one:
+  // the same verdicts, margins, reach and changes of contact.
+  const Route route = PlantLine(12);
+  WallModel wall(route, nullptr, WallMode::kAuto);
+  const robot::Robot robot = robot::DefaultRobot();
+  PoseSolver solver(route, robot, wall);
+  for (double mu : {0.0, 37.0, 86.0}) {
+    INFO("mu " << mu);
+    const Traversal reused = Traverse(route, robot, solver, mu, 5.0);
+    const Traversal solved = Traverse(route, robot, solver, mu, 5.0, /*reuse_sections=*/false);
+    CHECK(reused.poses < 0.75 * solved.poses);  // it did reuse (about 40 % fewer poses)
+    CHECK(reused.complete == solved.complete);
+    CHECK(reused.reach_s == Approx(solved.reach_s).margin(kLocateMm));
+    for (int c = 0; c < kCheckCount; ++c) {
+      INFO("check " << c);
+      REQUIRE(reused.worst[c].pose.has_value() == solved.worst[c].pose.has_value());
+      if (!solved.worst[c].pose) continue;
+      CHECK(reused.worst[c].margin ==
+            Approx(solved.worst[c].margin).margin(0.1 * (c == 5 ? 1.0 : 0.05)));
+    }
+    REQUIRE(reused.events.size() == solved.events.size());
+    for (size_t j = 0; j < solved.events.size(); ++j) {
+      CHECK(reused.events[j].s_mm == Approx(solved.events[j].s_mm).margin(2 * kLocateMm));
+      CHECK(reused.events[j].module == solved.events[j].module);
+      CHECK(reused.events[j].what == solved.events[j].what);
+    }
+  }
+}
