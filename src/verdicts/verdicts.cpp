@@ -1,6 +1,7 @@
 #include "verdicts/verdicts.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
@@ -319,16 +320,21 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
   return o;
 }
 
-// Runs f(k) for k in [0, n) on `threads` threads; exceptions rethrown in order.
+// Runs f(k) for k in [0, n) on `threads` threads, each taking the next k when it is free
+// (orientations differ in cost several times over); the exception of the smallest k failing is
+// rethrown, so the error does not depend on the threads either.
 template <class Fn>
 void Parallel(size_t n, unsigned threads, Fn&& f) {
   threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(n)));
-  std::vector<std::exception_ptr> errors(threads);
-  auto work = [&](unsigned t) {
-    try {
-      for (size_t k = t; k < n; k += threads) f(k);
-    } catch (...) {
-      errors[t] = std::current_exception();
+  std::vector<std::exception_ptr> errors(n);
+  std::atomic<size_t> next{0};
+  auto work = [&](unsigned) {
+    for (size_t k = next++; k < n; k = next++) {
+      try {
+        f(k);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
     }
   };
   if (threads <= 1) {
