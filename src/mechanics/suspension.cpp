@@ -270,7 +270,9 @@ PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& rol
   const Vec3 omega = dof.tilt_e1 * f.e2 - dof.tilt_e2 * f.e1;
   const double angle = omega.norm();
   if (angle > 0) {
-    const Eigen::AngleAxisd rot(angle, omega / angle);
+    // One rotation matrix (an AngleAxis times a vector builds its matrix, sine and cosine anew
+    // each time).
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix();
     e.body.t = rot * f.t;
     e.body.e1 = rot * f.e1;
     e.body.e2 = rot * f.e2;
@@ -566,12 +568,15 @@ PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, Solve
             any_lifted = true;
           }
       const Eigen::Matrix4d Jf = jacobian(q_end, e, any_lifted ? &lifted : nullptr);
-      const Eigen::JacobiSVD<Eigen::Matrix4d> svd(Jf, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      const Vec4 sv = svd.singularValues();
+      // Only the right singular vectors are needed: the eigenvectors of Jf^T Jf (eigenvalues the
+      // squared singular values, ascending; well separated from the null ones, so accurate to
+      // rounding), at a fraction of a full SVD's cost.
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(Jf.transpose() * Jf);
+      const Vec4 lam = eig.eigenvalues();
       Vec4 dq = Vec4::Zero();
       for (int i = 0; i < 4; ++i)
-        if (!(sv[i] > kSoftRatio * sv[0])) {
-          const Vec4 v = svd.matrixV().col(i);
+        if (!(lam[i] > kSoftRatio * kSoftRatio * lam[3])) {
+          const Vec4 v = eig.eigenvectors().col(i);
           dq -= v * v.dot(q_end);
         }
       if (dq.norm() < kFamilyTol) break;
