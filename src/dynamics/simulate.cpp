@@ -20,6 +20,9 @@ struct Station {
   std::array<double, 3> w_design;  // the same for the scheduled drive's design orientation
   double climb;                    // t . z
   double z_mm;                     // height of the body centre
+  /// The springs' energy at the pose, U = sum over linkages of k c^2 / 2 (J), and the force the
+  /// wall pushes the body back with as it moves on, -dU/ds (N): the slope of U's interpolant.
+  double spring_j = 0, spring_force_n = 0;
 };
 
 class Table {
@@ -43,8 +46,12 @@ class Table {
       // it, so entering a bend its speed changes over one module length, not in a jump.
       const int kSub = 31;
       const double L = robot.module_length_mm;
-      for (int i = 0; i < 3; ++i)
+      const double k_spring = robot.spring_rate_n_per_mm;
+      for (int i = 0; i < 3; ++i) {
         st.normal_n[i] = p.modules[i].normal_n, st.w[i] = 0, st.w_design[i] = 0;
+        const double cf = p.modules[i].c_front, cr = p.modules[i].c_rear;
+        st.spring_j += 1e-3 * 0.5 * k_spring * (cf * cf + cr * cr);  // N mm -> J
+      }
       for (int k = 0; k < kSub; ++k) {
         network::Pose q = route.At(p.s - 0.5 * L + L * (k + 0.5) / kSub);
         auto u = kinematics::ModuleDirections(q.f, mu);
@@ -62,8 +69,14 @@ class Table {
   // Cubic Hermite interpolation in s with centred-difference slopes (Catmull-Rom on the uneven
   // station spacing): C1, so the implicit integrator's Newton sees no kinks at the stations.
   Station At(double s_mm) const {
-    if (s_mm <= rows_.front().s_mm) return rows_.front();
-    if (s_mm >= rows_.back().s_mm) return rows_.back();
+    // Beyond the table: the end pose, its push-back the interpolant's slope there (no jump).
+    auto end = [&](size_t k) {
+      Station r = rows_[k];
+      r.spring_force_n = -1e3 * RowSlope(k, [](const Station& x) { return x.spring_j; });
+      return r;
+    };
+    if (s_mm <= rows_.front().s_mm) return end(0);
+    if (s_mm >= rows_.back().s_mm) return end(rows_.size() - 1);
     auto it = std::upper_bound(rows_.begin(), rows_.end(), s_mm,
                                [](double v, const Station& r) { return v < r.s_mm; });
     const size_t j = static_cast<size_t>(it - rows_.begin());  // rows_[j-1] <= s < rows_[j]
@@ -72,10 +85,10 @@ class Table {
     const double h = b.s_mm - a.s_mm, t = (s_mm - a.s_mm) / h;
     const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
     const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);
-    auto slope = [&](size_t k, auto get) {  // d/ds at row k
-      size_t lo = k > 0 ? k - 1 : k, hi = k + 1 < rows_.size() ? k + 1 : k;
-      return (get(rows_[hi]) - get(rows_[lo])) / (rows_[hi].s_mm - rows_[lo].s_mm);
-    };
+    // Their derivatives in t.
+    const double d00 = 6 * t * (t - 1), d10 = (1 - t) * (1 - 3 * t);
+    const double d01 = 6 * t * (1 - t), d11 = t * (3 * t - 2);
+    auto slope = [&](size_t k, auto get) { return RowSlope(k, get); };
     auto interp = [&](auto get) {
       return h00 * get(a) + h10 * h * slope(j - 1, get) + h01 * get(b) + h11 * h * slope(j, get);
     };
@@ -88,11 +101,23 @@ class Table {
     }
     o.climb = interp([](const Station& r) { return r.climb; });
     o.z_mm = interp([](const Station& r) { return r.z_mm; });
+    auto spring = [](const Station& r) { return r.spring_j; };
+    o.spring_j = interp(spring);
+    // -dU/ds of the same interpolant (J/mm -> N: x 1e3), so that its work is -delta U.
+    const double dU = (d00 * a.spring_j + d10 * h * slope(j - 1, spring) + d01 * b.spring_j +
+                       d11 * h * slope(j, spring)) /
+                      h;
+    o.spring_force_n = -1e3 * dU;
     return o;
   }
   const std::vector<Station>& rows() const { return rows_; }
 
  private:
+  template <class Get>
+  double RowSlope(size_t k, Get get) const {  // d/ds at row k (one-sided at the ends)
+    const size_t lo = k > 0 ? k - 1 : k, hi = k + 1 < rows_.size() ? k + 1 : k;
+    return (get(rows_[hi]) - get(rows_[lo])) / (rows_[hi].s_mm - rows_[lo].s_mm);
+  }
   std::vector<Station> rows_;
 };
 
@@ -100,7 +125,7 @@ class Table {
 
 double Energy::BalanceError() const {
   if (motor_j == 0) return 0;
-  return (motor_j - potential_j - kinetic_j - slip_j - rolling_j) / motor_j;
+  return (motor_j - potential_j - kinetic_j - slip_j - rolling_j - spring_j) / motor_j;
 }
 
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
@@ -170,7 +195,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     e.rolling = crr * sum_n * std::tanh(v / vc);
     e.f.resize(nx);
     e.f[0] = v;
-    e.f[1] = (push - m * kG * e.st.climb - e.rolling) / m;
+    e.f[1] = (push - m * kG * e.st.climb - e.rolling + e.st.spring_force_n) / m;
     if (nq > 0) {
       Eigen::VectorXd Q = Fr.transpose() * (-rho * e.force);
       if (opt.dc_motor) Q[0] += motor_torque(x[2]);
@@ -222,6 +247,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       smp.normal_n[i] = e.st.normal_n[i];
     }
     smp.motor_power_w = power;
+    smp.spring_force_n = e.st.spring_force_n;
     const double wu = opt.dc_motor ? x[2] : wu_nom;
     smp.motor_torque_nm = power / wu;
     smp.motor_rpm = wu * 60 / (2 * M_PI);
@@ -306,6 +332,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     sum.energy.motor_j += power * step_h;
     sum.energy.rolling_j += ey.rolling * v_new * step_h;
     sum.energy.potential_j += m * kG * 1e-3 * (ey.st.z_mm - cur.st.z_mm);
+    sum.energy.spring_j += ey.st.spring_j - cur.st.spring_j;
+    sum.energy.spring_work_j += -ey.st.spring_force_n * v_new * step_h;
     sum.energy.kinetic_j += 0.5 * m * (v_new * v_new - x[1] * x[1]) +
                             0.5 * I * (ey.omega.squaredNorm() - cur.omega.squaredNorm());
     if (opt.dc_motor)

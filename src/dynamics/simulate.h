@@ -37,10 +37,16 @@ struct Sample {
   double t_s = 0, s_mm = 0, v_mm_s = 0;
   std::array<double, 3> u_mm_s{}, g_mm_s{}, slip_mm_s{}, force_n{}, normal_n{};
   double motor_torque_nm = 0, motor_power_w = 0, motor_rpm = 0;
+  double spring_force_n = 0;  ///< the wall's push-back along the pipe, -dU/ds (docs/model.md §5)
 };
 
 struct Energy {
   double motor_j = 0, potential_j = 0, kinetic_j = 0, slip_j = 0, rolling_j = 0;
+  /// The suspension springs' energy gained, U(end) - U(start) from the poses (docs/model.md §5).
+  double spring_j = 0;
+  /// The work the robot did against the wall's push-back -dU/ds along the way (the equation of
+  /// motion's term, integrated as the integrator steps): equals spring_j to the step's accuracy.
+  double spring_work_j = 0;
   double BalanceError() const;  ///< (motor - the others) / motor
 };
 

@@ -28,6 +28,7 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
       .Field("potential_J", Round(s.energy.potential_j, 5))
       .Field("rolling_J", Round(s.energy.rolling_j, 5))
       .Field("slip_J", Round(s.energy.slip_j, 5))
+      .Field("spring_J", Round(s.energy.spring_j, 5))
       .EndObject();
   w.Field("kinematic_time_s", Round(s.kinematic_time_s, 4)).Field("lost_mm", Round(s.lost_mm, 4));
   w.Field("stalled", s.stalled);
@@ -103,6 +104,7 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
   row("potential J", [](const auto& x) { return Fixed(x.energy.potential_j, 3); });
   row("slip loss J", [](const auto& x) { return Fixed(x.energy.slip_j, 4); });
   row("rolling loss J", [](const auto& x) { return Fixed(x.energy.rolling_j, 3); });
+  row("spring energy gained J", [](const auto& x) { return Fixed(x.energy.spring_j, 4); });
   row("balance error %", [](const auto& x) { return Fixed(100 * x.energy.BalanceError(), 4); });
   for (int i = 0; i < 3; ++i)
     row("rms / max slip " + TrackName(i) + " mm/s", [i](const auto& x) {
@@ -119,13 +121,14 @@ void WriteSeriesCsv(std::ostream& os, const dynamics::SimResult& r) {
   for (char id : {'A', 'B', 'C'})
     os << ",u_" << id << "_mm_s,g_" << id << "_mm_s,slip_" << id << "_mm_s,F_" << id << "_n,N_"
        << id << "_n";
-  os << ",motor_torque_nm,motor_power_w,motor_rpm\n";
+  os << ",motor_torque_nm,motor_power_w,motor_rpm,spring_force_n\n";
   for (const auto& s : r.series) {
     os << s.t_s << "," << s.s_mm << "," << s.v_mm_s;
     for (int i = 0; i < 3; ++i)
       os << "," << s.u_mm_s[i] << "," << s.g_mm_s[i] << "," << s.slip_mm_s[i] << "," << s.force_n[i]
          << "," << s.normal_n[i];
-    os << "," << s.motor_torque_nm << "," << s.motor_power_w << "," << s.motor_rpm << "\n";
+    os << "," << s.motor_torque_nm << "," << s.motor_power_w << "," << s.motor_rpm << ","
+       << s.spring_force_n << "\n";
   }
 }
 

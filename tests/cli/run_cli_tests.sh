@@ -277,7 +277,7 @@ d = json.load(open(sys.argv[1]))["summary"]
 errs = []
 for k in ("traverse_time_s", "energy", "tracks", "climb_margin"):
     if k not in d: errs.append("no " + k)
-for k in ("motor_J", "potential_J", "kinetic_J", "slip_J", "rolling_J", "balance_error"):
+for k in ("motor_J", "potential_J", "kinetic_J", "slip_J", "rolling_J", "spring_J", "balance_error"):
     if k not in d["energy"]: errs.append("no energy." + k)
 if abs(d["energy"]["balance_error"]) > 0.01: errs.append("balance %r" % d["energy"]["balance_error"])
 if [t["id"] for t in d["tracks"]] != ["A", "B", "C"]: errs.append("tracks")
@@ -285,7 +285,7 @@ if abs(d["traverse_time_s"] - 56.2) > 0.5: errs.append("time %r" % d["traverse_t
 print("; ".join(errs))
 ' "$OUT" 2>&1)
   hdr=$(head -1 "$d/series.csv")
-  case "$hdr" in t_s,s_mm,v_mm_s,u_A_mm_s,g_A_mm_s,slip_A_mm_s,F_A_n,N_A_n*motor_torque_nm,motor_power_w,motor_rpm) ;; *) why="$why; csv header: $hdr" ;; esac
+  case "$hdr" in t_s,s_mm,v_mm_s,u_A_mm_s,g_A_mm_s,slip_A_mm_s,F_A_n,N_A_n*motor_torque_nm,motor_power_w,motor_rpm,spring_force_n) ;; *) why="$why; csv header: $hdr" ;; esac
   if [ -z "$why" ]; then ok simulate_json_and_csv; else fail simulate_json_and_csv "$why"; fi
 fi
 run simulate "$NET" --mu 0 --compare

@@ -3,6 +3,7 @@
 
 #include "dynamics/simulate.h"
 #include "kinematics/paths.h"
+#include "mechanics/suspension.h"
 #include "pcf/pcf.h"
 #include "support/test_networks.h"
 
@@ -198,4 +199,55 @@ TEST_CASE("DC motor line: slows under load, energy closes", "[dynamics]") {
   o.layout = Layout::kScheduled;
   CHECK_THROWS_AS(Simulate(route, robot::DefaultRobot(), wall, 30, o),
                   InternalError);  // the CLI refuses it first
+}
+
+TEST_CASE("The suspension pushes back along the pipe: -dU/ds, and its energy in the balance",
+          "[dynamics][spring]") {
+  // Entering a bend the modules compress: the springs' energy U rises and the wall pushes the body
+  // back with -dU/ds; leaving it gives the energy back. In a straight of one bore U is constant.
+  Route route = Paper();
+  const robot::Robot& r = robot::DefaultRobot();
+  mechanics::WallModel wall(route, nullptr, mechanics::WallMode::kAuto);
+  mechanics::PoseSolver solver(route, r, wall);
+  // U from the poses themselves, independently of the simulation's table.
+  auto U = [&](double s, double mu) {
+    const mechanics::PoseState p = solver.Solve(s, mu);
+    REQUIRE(p.balanced);
+    double u = 0;
+    for (const auto& m : p.modules)
+      u += 0.5 * r.spring_rate_n_per_mm * (m.c_front * m.c_front + m.c_rear * m.c_rear);
+    return 1e-3 * u;  // J
+  };
+  for (double mu : {0.0, 30.0}) {
+    INFO("mu " << mu);
+    SimResult full = Run(route, r, mu, Layout::k3ood);
+    REQUIRE(full.summary.completed);
+    double lo = 0, hi = 0, riser = 0;
+    for (const Sample& x : full.series) {
+      lo = std::min(lo, x.spring_force_n);
+      hi = std::max(hi, x.spring_force_n);
+      if (x.s_mm > 150 && x.s_mm < 300) riser = std::max(riser, std::abs(x.spring_force_n));
+    }
+    CHECK(riser < 1e-9);  // the vertical riser: every linkage at its 1.25 mm preload
+    // The audit: about 7 N either way at the bends' ends (a quarter of the weight).
+    CHECK(lo < -3.0);
+    CHECK(lo > -15.0);
+    CHECK(hi > 3.0);
+    CHECK(hi < 15.0);
+    // Stopped in the middle of the elbow: the energy gained there is U(879) - U(start) of the
+    // poses, the robot did that work against the push-back, and the balance closes with it (it
+    // would be off by spring_J / motor_J, 1.1-1.5 %, without the force or without the term).
+    SimOptions o;
+    o.stop_s_mm = 879;
+    o.stop_reason = "test";
+    const SimResult half = Simulate(route, r, wall, mu, o);
+    REQUIRE(half.summary.stopped);
+    const kinematics::Timeline tl = kinematics::MakeTimeline(route, r);
+    const double gained = U(879 - 0.01, mu) - U(tl.start_s_mm, mu);
+    const Energy& e = half.summary.energy;
+    CHECK(e.spring_j == Approx(gained).epsilon(0.01));
+    CHECK(e.spring_work_j == Approx(e.spring_j).epsilon(0.02));
+    CHECK(e.spring_j / e.motor_j > 0.01);
+    CHECK(std::abs(e.BalanceError()) < 0.002);  // 0.03 % at mu 0, 0.01 % at mu 30
+  }
 }
