@@ -125,7 +125,8 @@ class Table {
 
 double Energy::BalanceError() const {
   if (motor_j == 0) return 0;
-  return (motor_j - potential_j - kinetic_j - slip_j - rolling_j - spring_j) / motor_j;
+  return (motor_j - gear_loss_j - potential_j - kinetic_j - slip_j - rolling_j - spring_j) /
+         motor_j;
 }
 
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
@@ -329,7 +330,30 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       sum.max_slip_mm_s[i] = std::max(sum.max_slip_mm_s[i], std::abs(1e3 * ey.slip[i]));
       sum.lost_mm += 1e3 * ey.slip[i] / 3 * step_h;
     }
-    sum.energy.motor_j += power * step_h;
+    // Through the gear train (a speed source: the outputs' power is what it passes on; the DC
+    // motor's line acts on a lossless train, docs/model.md §5).
+    sum.energy.output_j += power * step_h;
+    if (opt.dc_motor) {
+      (power >= 0 ? sum.energy.motor_driving_j : sum.energy.motor_fed_back_j) +=
+          std::abs(power) * step_h;
+    } else {
+      // The scheduled drive: three motors, each with its own train.
+      std::array<double, 3> p_out{};
+      if (opt.layout == Layout::kScheduled) {
+        for (int i = 0; i < 3; ++i)
+          p_out[i] = (I * (ey.omega[i] - cur.omega[i]) / step_h + rho * ey.force[i]) * ey.omega[i];
+      } else {
+        p_out[0] = power;
+      }
+      for (double p : p_out) {
+        const double pm =
+            p >= 0 ? p / robot.gear_efficiency_forward : p * robot.gear_efficiency_back;
+        (pm >= 0 ? sum.energy.motor_driving_j : sum.energy.motor_fed_back_j) +=
+            std::abs(pm) * step_h;
+        sum.energy.gear_loss_j += (pm - p) * step_h;
+      }
+    }
+    sum.energy.motor_j = sum.energy.motor_driving_j - sum.energy.motor_fed_back_j;
     sum.energy.rolling_j += ey.rolling * v_new * step_h;
     sum.energy.potential_j += m * kG * 1e-3 * (ey.st.z_mm - cur.st.z_mm);
     sum.energy.spring_j += ey.st.spring_j - cur.st.spring_j;

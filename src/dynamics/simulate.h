@@ -41,13 +41,19 @@ struct Sample {
 };
 
 struct Energy {
-  double motor_j = 0, potential_j = 0, kinetic_j = 0, slip_j = 0, rolling_j = 0;
+  /// The motor's net work (driving - fed_back), and the outputs' (what the gear train passes on).
+  double motor_j = 0, output_j = 0;
+  /// The motor's work while it drives, and the energy the outputs feed back into it (>= 0; none
+  /// through a self-locking worm, where the motor works to let the load move), and the gear
+  /// train's loss (docs/model.md §5).
+  double motor_driving_j = 0, motor_fed_back_j = 0, gear_loss_j = 0;
+  double potential_j = 0, kinetic_j = 0, slip_j = 0, rolling_j = 0;
   /// The suspension springs' energy gained, U(end) - U(start) from the poses (docs/model.md §5).
   double spring_j = 0;
   /// The work the robot did against the wall's push-back -dU/ds along the way (the equation of
   /// motion's term, integrated as the integrator steps): equals spring_j to the step's accuracy.
   double spring_work_j = 0;
-  double BalanceError() const;  ///< (motor - the others) / motor
+  double BalanceError() const;  ///< (motor - gear loss - the others) / motor
 };
 
 struct SimSummary {

@@ -23,8 +23,12 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   w.Key("energy")
       .BeginObject()
       .Field("balance_error", Round(s.energy.BalanceError(), 6))
+      .Field("gear_loss_J", Round(s.energy.gear_loss_j, 5))
       .Field("kinetic_J", Round(s.energy.kinetic_j, 6))
       .Field("motor_J", Round(s.energy.motor_j, 5))
+      .Field("motor_driving_J", Round(s.energy.motor_driving_j, 5))
+      .Field("motor_fed_back_J", Round(s.energy.motor_fed_back_j, 5))
+      .Field("output_J", Round(s.energy.output_j, 5))
       .Field("potential_J", Round(s.energy.potential_j, 5))
       .Field("rolling_J", Round(s.energy.rolling_j, 5))
       .Field("slip_J", Round(s.energy.slip_j, 5))
@@ -101,6 +105,11 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
   row("kinematic time s", [](const auto& x) { return Fixed(x.kinematic_time_s, 3); });
   row("tracks ahead of body mm", [](const auto& x) { return Fixed(x.lost_mm, 2); });
   row("motor work J", [](const auto& x) { return Fixed(x.energy.motor_j, 3); });
+  row("  driving / fed back J", [](const auto& x) {
+    return Fixed(x.energy.motor_driving_j, 3) + " / " + Fixed(x.energy.motor_fed_back_j, 3);
+  });
+  row("gear loss J", [](const auto& x) { return Fixed(x.energy.gear_loss_j, 3); });
+  row("output work J", [](const auto& x) { return Fixed(x.energy.output_j, 3); });
   row("potential J", [](const auto& x) { return Fixed(x.energy.potential_j, 3); });
   row("slip loss J", [](const auto& x) { return Fixed(x.energy.slip_j, 4); });
   row("rolling loss J", [](const auto& x) { return Fixed(x.energy.rolling_j, 3); });

@@ -20,6 +20,13 @@ const Field kFields[] = {
     {"drive.reduction_k", &Robot::reduction_k, 0.01, 1000, "paper: worm gear ratio 1/k = 1/20"},
     {"drive.output_ratio_j", &Robot::output_ratio_j, 0.01, 1000, "paper: j = 2 (2:1)"},
     {"drive.sprocket_diameter_mm", &Robot::sprocket_diameter_mm, 1, 1000, "paper: D_s = 80 mm"},
+    {"drive.gear_efficiency_forward", &Robot::gear_efficiency_forward, 0.01, 1,
+     "assumed: single-start 20:1 worm, lead angle 4 deg, friction angle 4.6 deg (mu 0.08, "
+     "lubricated steel on bronze): tan 4 / tan 8.6 = 0.46, times 0.94 for two bevel "
+     "differential stages (0.97 each): 0.43"},
+    {"drive.gear_efficiency_back", &Robot::gear_efficiency_back, -1, 1,
+     "assumed: the same worm driven back, tan(4 - 4.6) / tan 4 = -0.15 (self-locking), times "
+     "0.94: -0.14"},
     {"geometry.robot_length_mm", &Robot::robot_length_mm, 10, 10000, "paper: L_R = 200 mm"},
     {"geometry.module_length_mm", &Robot::module_length_mm, 5, 10000, "paper: 150 mm (P 16)"},
     {"geometry.free_radius_mm", &Robot::free_radius_mm, 5, 5000,
@@ -75,6 +82,8 @@ Robot MakeDefault() {
   r.reduction_k = 20;
   r.output_ratio_j = 2;
   r.sprocket_diameter_mm = 80;
+  r.gear_efficiency_forward = 0.43;
+  r.gear_efficiency_back = -0.14;
   r.robot_length_mm = 200;
   r.module_length_mm = 150;
   r.roller_offsets_mm = {-75, 0, 75};
@@ -137,7 +146,9 @@ Robot ReadRobot(const std::string& text, const std::string& file) {
             "\"" + rd.String("/format") + "\" is not supported (allowed: \"pipeclimb-robot/1\")");
   r.name = rd.Has("", "name") ? rd.String("/name") : doc.file();
   const std::map<std::string, std::vector<std::string>> sections = {
-      {"drive", {"input_rpm", "reduction_k", "output_ratio_j", "sprocket_diameter_mm"}},
+      {"drive",
+       {"input_rpm", "reduction_k", "output_ratio_j", "sprocket_diameter_mm",
+        "gear_efficiency_forward", "gear_efficiency_back"}},
       {"geometry",
        {"robot_length_mm", "module_length_mm", "roller_offsets_mm", "linkage_offsets_mm",
         "free_radius_mm", "stroke_mm", "tilt_limit_deg", "chassis_circumradius_mm",

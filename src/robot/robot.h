@@ -19,6 +19,11 @@ struct Robot {
   double reduction_k = 0;           ///< input to ring gears of the 2-ODs, 1/k (P 1)
   double output_ratio_j = 0;        ///< ring gears of the 2-IDs to the outputs, j (P 3)
   double sprocket_diameter_mm = 0;  ///< driving sprocket, track speed = omega_O x D/2
+  /// The gear train from the motor to the outputs (worm and differentials), assumed: the share
+  /// of the motor's power that reaches the outputs when it drives them, and of the outputs'
+  /// power that reaches the motor when they drive it back (negative: self-locking, the motor must
+  /// then drive the worm to let the load move: it supplies that share of the load's power).
+  double gear_efficiency_forward = 1, gear_efficiency_back = 1;
   // Geometry (paper unless noted).
   double robot_length_mm = 0;  ///< L_R: body length, the path starts and ends L_R/2 inside
   double module_length_mm = 0;

@@ -236,7 +236,8 @@ TEST_CASE("The suspension pushes back along the pipe: -dU/ds, and its energy in 
     CHECK(hi < 15.0);
     // Stopped in the middle of the elbow: the energy gained there is U(879) - U(start) of the
     // poses, the robot did that work against the push-back, and the balance closes with it (it
-    // would be off by spring_J / motor_J, 1.1-1.5 %, without the force or without the term).
+    // would be off by spring_J / motor_J, 0.5-0.7 % of the motor's work or 1.1-1.5 % of the
+    // outputs', without the force or without the term).
     SimOptions o;
     o.stop_s_mm = 879;
     o.stop_reason = "test";
@@ -247,7 +248,50 @@ TEST_CASE("The suspension pushes back along the pipe: -dU/ds, and its energy in 
     const Energy& e = half.summary.energy;
     CHECK(e.spring_j == Approx(gained).epsilon(0.01));
     CHECK(e.spring_work_j == Approx(e.spring_j).epsilon(0.02));
-    CHECK(e.spring_j / e.motor_j > 0.01);
+    CHECK(e.spring_j / e.output_j > 0.01);
+    CHECK(e.spring_j / e.motor_j > 0.004);
     CHECK(std::abs(e.BalanceError()) < 0.002);  // 0.03 % at mu 0, 0.01 % at mu 30
   }
+}
+
+TEST_CASE("The gear train: losses driving, fed back or self-locking in a descent",
+          "[dynamics][gears]") {
+  // A vertical climb and a vertical descent of the paper's bore: in the climb the outputs take
+  // power all the way (motor work = output work / eta_forward), in the descent the load drives
+  // them (output work < 0): through the default self-locking worm (eta_back = -0.14) the motor
+  // still works, 0.14 of the load's power, to let it down; with a back-drivable train
+  // (eta_back = 0.6) it gets 0.6 of it back.
+  auto pipe = [](const char* dir) {
+    return Route(network::ReadNetwork(
+        std::string(R"({"format": "pipeclimb-network/1", "pipe": {"id_mm": 276},
+            "start": {"point_mm": [0, 0, 0], "direction": ")") +
+            dir + R"("}, "route": [{"type": "pipe", "length_mm": 1500}]})",
+        "pipe.json"));
+  };
+  const robot::Robot& r = robot::DefaultRobot();
+  CHECK(r.gear_efficiency_forward == 0.43);
+  CHECK(r.gear_efficiency_back == -0.14);
+  {
+    const Route up = pipe("+z");
+    const Energy e = Run(up, r, 0, Layout::k3ood).summary.energy;
+    CHECK(e.output_j > 0);
+    CHECK(e.motor_j == Approx(e.output_j / 0.43).epsilon(1e-9));
+    CHECK(e.motor_fed_back_j == 0);
+    CHECK(e.gear_loss_j == Approx(e.output_j * (1 / 0.43 - 1)).epsilon(1e-9));
+    // The outputs' work is the climb, the rolling and the slip (independent of the gears).
+    CHECK(e.output_j ==
+          Approx(e.potential_j + e.kinetic_j + e.slip_j + e.rolling_j + e.spring_j).epsilon(0.005));
+    CHECK(e.potential_j == Approx(r.mass_kg * 9.80665 * 1.3).epsilon(0.01));  // 1500 - L_R
+  }
+  const Route down = pipe("-z");
+  const Energy locked = Run(down, r, 0, Layout::k3ood).summary.energy;
+  CHECK(locked.output_j < 0);
+  CHECK(locked.motor_fed_back_j == 0);
+  CHECK(locked.motor_j == Approx(0.14 * -locked.output_j).epsilon(1e-9));
+  CHECK(locked.motor_j > 0);  // self-locking: the motor works on the way down
+  const Energy free =
+      Run(down, With(R"("drive": {"gear_efficiency_back": 0.6})"), 0, Layout::k3ood).summary.energy;
+  CHECK(free.motor_driving_j == 0);
+  CHECK(free.motor_fed_back_j == Approx(0.6 * -free.output_j).epsilon(1e-9));
+  CHECK(std::abs(free.BalanceError()) < 0.005);
 }
