@@ -167,7 +167,9 @@ TEST_CASE("Locked drive fights itself in bends; scheduled slips off its design o
   CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[0]; }) > 0);
   CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[1]; }) < 0);
   CHECK(MeanOver(locked, 2196, 2236, [](const Sample& x) { return x.force_n[2]; }) < 0);
-  CHECK(locked.summary.energy.slip_j > 20 * ood.summary.energy.slip_j);
+  // The ratio of the two slip losses is the creep speed's (next test): that the locked drive
+  // loses energy to slip and the 3-OOD, in the Coulomb limit, none.
+  CHECK(locked.summary.energy.slip_j > ood.summary.energy.slip_j);
   CHECK(std::abs(locked.summary.energy.BalanceError()) < 0.01);
   SimResult on = Run(route, robot::DefaultRobot(), 0, Layout::kScheduled, 0.01, 0);
   SimResult off = Run(route, robot::DefaultRobot(), 30, Layout::kScheduled, 0.01, 0);
@@ -294,4 +296,26 @@ TEST_CASE("The gear train: losses driving, fed back or self-locking in a descent
   CHECK(free.motor_driving_j == 0);
   CHECK(free.motor_fed_back_j == Approx(0.6 * -free.output_j).epsilon(1e-9));
   CHECK(std::abs(free.BalanceError()) < 0.005);
+}
+
+TEST_CASE("The friction law converges as its creep speed shrinks", "[dynamics][creep]") {
+  // F = mu N tanh(slip / v_c) tends to Coulomb's law as v_c -> 0. A drive whose outputs can follow
+  // the ground (3-OOD, cascade) then sticks: its slip loss and the tracks' lead fall in
+  // proportion to v_c, and its traverse time tends to the kinematic one. A drive that cannot
+  // (locked) slips by kinematics: its loss tends to a finite value (58.6 J at mu 30 on the paper
+  // network) and its lead to about 60 mm. Measured at v_c 8, 4, 2, 1, 0.5, 0.25 mm/s: 3-OOD slip
+  // 2.11, 1.03, 0.51, 0.25, 0.13, 0.063 J; locked 54.6, 59.0, 59.0, 58.7, 58.6, 58.6 J.
+  Route route = Paper();
+  auto run = [&](double vc, Layout layout) {
+    return Run(route, With(R"("traction": {"creep_speed_mm_s": )" + std::to_string(vc) + "}"), 30,
+               layout)
+        .summary;
+  };
+  const SimSummary a = run(1.0, Layout::k3ood), b = run(0.5, Layout::k3ood);
+  CHECK(b.energy.slip_j == Approx(0.5 * a.energy.slip_j).epsilon(0.03));
+  CHECK(b.lost_mm == Approx(0.5 * a.lost_mm).epsilon(0.03));
+  CHECK(b.traverse_time_s == Approx(b.kinematic_time_s).epsilon(0.001));
+  const SimSummary la = run(1.0, Layout::kLocked), lb = run(0.5, Layout::kLocked);
+  CHECK(lb.energy.slip_j == Approx(la.energy.slip_j).epsilon(0.005));  // converged
+  CHECK(lb.energy.slip_j > 50);
 }
