@@ -131,6 +131,7 @@ BodyDof Between(const Sample& l, const Sample& r, double s) {
 // frame at its start: every segment any probe can reach (kind, extent, bore, bend, directions),
 // gravity, the stations where events fall, where the traverse ends. Two stretches with equal
 // descriptions (to rounding) and equal arrival states give the same traverse.
+constexpr double kSameStateMm = 1e-4;  // two poses closer than this are one state (below)
 struct SectionKey {
   std::vector<double> v;
   bool valid = false;
@@ -141,7 +142,7 @@ struct SectionKey {
       // lever) to 1e-4 mm: where nothing resists a direction, poses solved from different
       // guesses differ by up to ~2e-5 mm along it (the least-tilted member is taken to 1e-6 per
       // pass); a hundredth of the records' last digit.
-      const double tol = i < geometry ? 1e-9 * (1 + std::abs(v[i])) : 1e-4;
+      const double tol = i < geometry ? 1e-9 * (1 + std::abs(v[i])) : kSameStateMm;
       if (!(std::abs(v[i] - o.v[i]) <= tol)) return false;
     }
     return true;
@@ -586,7 +587,7 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
       for (int j = 1; j >= 0 && same; --j) {
         q[j] = solve(s0 + m.s[j], m.dof[j], &w);
         q[j].epoch = snaps + m.epoch[j];
-        same = q[j].pose.balanced && q[j].ok() && Distance(q[j].pose.dof, m.dof[j]) < 1e-6;
+        same = q[j].pose.balanced && q[j].ok() && Distance(q[j].pose.dof, m.dof[j]) < kSameStateMm;
       }
       if (same) {
         for (const ContactEvent& e : m.events) T.events.push_back({s0 + e.s_mm, e.module, e.what});
