@@ -130,10 +130,12 @@ def main():
         row("network → route", "1,000-fitting route: parse, validate, centreline, self-intersection (`BM_Route1000`)", gb("BM_Route1000/1000"))
         row("bore mesh", "route + bore mesh of 1,000 fittings at 0.2 mm (`BM_RouteAndBoreMesh1000`)", gb("BM_RouteAndBoreMesh1000/1000"), 1.0)
         row("paths", "`--mu all` computation on 1,000 fittings (`BM_PathsMuAll1000`)", gb("BM_PathsMuAll1000"), 0.1)
-        row("simulate", "paper network, 56 s of robot time, 3-OOD (`BM_SimulatePaper/0`)", gb("BM_SimulatePaper/0"), 0.1)
+        row("simulate", "paper network, 56 s of robot time, 3-OOD, the reduced model (`BM_SimulatePaper/0`)", gb("BM_SimulatePaper/0"), 0.05)
         if gb("BM_PcfImportLargest") is not None:
             row("PCF import", "the largest real PCF file, in process (`BM_PcfImportLargest`)", gb("BM_PcfImportLargest"))
     paper = "networks/mpc3-paper.json"
+    secs, _ = timed([cli, "simulate", paper, "--mu", "60", "--engine", "multibody"], cpus="0")
+    row("simulate, multibody", "paper network at μ 60, 56 s of robot time, Bullet, 1 ms steps (`simulate --engine multibody`), one core", secs, 60.0)
     secs, _ = timed([cli, "check", paper, "--mu", "all"], repeat=3)
     row("check", "paper network, `check networks/mpc3-paper.json --mu all` (120 rolls, located events and extremes, pass band), both cores, best of 3", secs, 0.2)
     with tempfile.TemporaryDirectory() as tmp:

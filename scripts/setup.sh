@@ -11,6 +11,7 @@ packages=(
   libopencv-dev libosmesa6-dev
   libcli11-dev catch2 nlohmann-json3-dev libkainjow-mustache-dev fonts-dejavu-core
   libbenchmark-dev libembree-dev chromium clang-format
+  libbullet-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -9,6 +9,8 @@
 #include "cli/options.h"
 #include "core/format.h"
 #include "core/limits.h"
+#include "geometry/bore.h"
+#include "multibody/multibody.h"
 #include "records/records.h"
 
 namespace pipeclimb::cli {
@@ -26,6 +28,13 @@ struct SimulateOptions {
   bool json = false;
   bool compare = false;
   std::string motor = "speed";
+  std::string engine = "reduced";
+  bool compare_engines = false;
+  double mb_step_ms = 1;
+  double mb_contact_stiffness = 3e5;
+  double mb_mesh_tolerance_mm = 0.05;
+  std::string mb_lateral = "on";
+  std::vector<const CLI::Option*> mb_options;  ///< the --mb-* options, to refuse them unused
   WallOptions wall;
 };
 
@@ -33,6 +42,28 @@ int RunSimulate(const SimulateOptions& opt) {
   if (opt.compare && !opt.csv.empty())
     throw InputError("command line", {}, "--csv",
                      "--csv writes one drive's series; not with --compare");
+  if (opt.compare && opt.compare_engines)
+    throw InputError("command line", {}, "--compare-engines",
+                     "compares the engines for one drive; not with --compare");
+  const bool multibody = opt.engine == "multibody" || opt.compare_engines;
+  if (multibody && !multibody::Available())
+    throw InputError("command line", {}, opt.compare_engines ? "--compare-engines" : "--engine",
+                     "multibody: this pipeclimb was built without the multibody engine (install "
+                     "libbullet-dev and rebuild; scripts/setup.sh does)");
+  for (const CLI::Option* o : opt.mb_options)
+    if (!multibody && o->count() > 0)
+      throw InputError("command line", {}, o->get_name(),
+                       "is the multibody engine's (with --engine multibody or --compare-engines)");
+  if (multibody && opt.compare)
+    throw InputError("command line", {}, "--engine",
+                     "multibody runs one drive; --compare is the reduced model's");
+  if (multibody && opt.motor == "dc")
+    throw InputError("command line", {}, "--motor",
+                     "dc is the reduced model's only (the multibody engine's motor is a speed "
+                     "source)");
+  if (multibody && opt.drive == "scheduled")
+    throw InputError("command line", {}, "--drive",
+                     "scheduled is the reduced model's only (--engine reduced)");
   const int z = opt.cascade_z == "A" ? 0 : opt.cascade_z == "B" ? 1 : 2;
   const robot::Robot robot = LoadRobotOption(opt.robot);
   CheckOutputFiles({{"--csv", opt.csv}}, {opt.network, opt.robot});
@@ -45,13 +76,31 @@ int RunSimulate(const SimulateOptions& opt) {
                "integrator steps over the " + format::Fixed(limit_s, 1) + " s time limit",
                "use a larger --dt-ms");
   }
+  multibody::EngineOptions eng;
+  eng.step_s = 1e-3 * opt.mb_step_ms;
+  eng.contact_stiffness_n_m = opt.mb_contact_stiffness;
+  eng.mesh_tolerance_mm = opt.mb_mesh_tolerance_mm;
+  eng.lateral_friction = opt.mb_lateral == "on";
+  if (multibody) {
+    const kinematics::Timeline& tl = study.timeline();
+    const double limit_s =
+        dynamics::SimOptions{}.time_limit_factor * std::max(tl.traverse_time_s, 1.0);
+    CheckLimit(limit_s / eng.step_s, limits::kMaxSimulationSteps, "--mb-step-ms",
+               "multibody steps over the " + format::Fixed(limit_s, 1) + " s time limit",
+               "use a larger --mb-step-ms");
+  }
   std::vector<dynamics::Layout> layouts;
   if (opt.compare)
     layouts = {dynamics::Layout::k3ood, dynamics::Layout::kCascade, dynamics::Layout::kLocked,
                dynamics::Layout::kScheduled};
   else
     layouts = {dynamics::ParseLayout(opt.drive)};
-  records::SimulateRun run{&study.route(), opt.mu_deg, opt.dt_ms, opt.compare, {}};
+  records::SimulateRun run;
+  run.route = &study.route(), run.mu_deg = opt.mu_deg, run.dt_ms = opt.dt_ms;
+  run.compare = opt.compare;
+  run.compare_engines = opt.compare_engines;
+  std::unique_ptr<geometry::Bore> mb_bore;
+  dynamics::SimResult mb_result;
   for (auto l : layouts) {
     if (opt.motor == "dc" && !opt.compare && l == dynamics::Layout::kScheduled)
       throw InputError("command line", {}, "--motor",
@@ -63,7 +112,20 @@ int RunSimulate(const SimulateOptions& opt) {
     so.dt_s = 1e-3 * opt.dt_ms;
     so.record = !opt.csv.empty();
     so.dc_motor = opt.motor == "dc" && l != dynamics::Layout::kScheduled;
-    run.runs.push_back({l, &study.Simulate(opt.mu_deg, so)});
+    if (opt.engine == "reduced" || opt.compare_engines)
+      run.runs.push_back({l, &study.Simulate(opt.mu_deg, so), "reduced"});
+    if (multibody) {
+      // The engine's own mesh of the bore: finer than the study's (docs/model.md §9).
+      mb_bore = std::make_unique<geometry::Bore>(study.route(),
+                                                 geometry::MeshOptions{opt.mb_mesh_tolerance_mm});
+      so.stop_s_mm = study.Simulate(opt.mu_deg, so).summary.stopped
+                         ? study.Simulate(opt.mu_deg, so).summary.stop_s_mm
+                         : so.stop_s_mm;
+      mb_result =
+          multibody::Simulate(study.route(), robot, mb_bore->RouteMesh(), opt.mu_deg, so, eng);
+      run.runs.push_back({l, &mb_result, "multibody"});
+      run.multibody_engine = multibody::EngineName();
+    }
   }
   if (!opt.csv.empty()) {
     files::AtomicFile file(opt.csv);
@@ -110,6 +172,28 @@ void SetupSimulate(CLI::App& app, Runner* run) {
                   "robot's DC motor line; the scheduled drive keeps its speed-controlled motors)")
       ->check(CLI::IsMember({"speed", "dc"}));
   sub->add_flag("--compare", opt->compare, "Run 3ood, cascade, locked and scheduled side by side");
+  sub->add_option("--engine", opt->engine,
+                  "reduced (the load-driven model, default) or multibody (the independent "
+                  "multibody engine, Bullet; docs/model.md §9)")
+      ->check(CLI::IsMember({"reduced", "multibody"}));
+  sub->add_flag("--compare-engines", opt->compare_engines,
+                "Run the drive with both engines side by side");
+  opt->mb_options.push_back(
+      sub->add_option("--mb-step-ms", opt->mb_step_ms, "Multibody: time step, ms (default 1)")
+          ->check(Decimal(0.05, 10, End::kClosed, End::kClosed, "ms")));
+  opt->mb_options.push_back(
+      sub->add_option("--mb-contact-stiffness", opt->mb_contact_stiffness,
+                      "Multibody: roller contact stiffness, N/m (default 3e5)")
+          ->check(Decimal(1e3, 1e9, End::kClosed, End::kClosed, "N/m")));
+  opt->mb_options.push_back(
+      sub->add_option("--mb-mesh-tolerance-mm", opt->mb_mesh_tolerance_mm,
+                      "Multibody: the bore mesh's tolerance, mm (default 0.05)")
+          ->check(Decimal(0.01, 1, End::kClosed, End::kClosed, "mm")));
+  opt->mb_options.push_back(
+      sub->add_option("--mb-lateral-friction", opt->mb_lateral,
+                      "Multibody: friction across the tracks reaches the body (on, default) or "
+                      "the bars slide across freely (off)")
+          ->check(CLI::IsMember({"on", "off"})));
   AddWallOptions(sub, &opt->wall);
   sub->callback([opt, run] { *run = [opt] { return RunSimulate(*opt); }; });
 }

@@ -1,1 +1,1 @@
-pipeclimb_library(dynamics SOURCES drive.cpp simulate.cpp DEPS core network robot kinematics mechanics)
+pipeclimb_library(dynamics SOURCES bends.cpp drive.cpp simulate.cpp DEPS core network robot kinematics mechanics)

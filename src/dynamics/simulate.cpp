@@ -15,11 +15,12 @@ constexpr double kG = units::kGravity;
 // What the dynamics needs at a body-centre station (s in mm).
 struct Station {
   double s_mm;
-  std::array<double, 3> normal_n;  // from the suspension model
-  std::array<double, 3> w;         // ground-speed weights 1 - kappa r cos(theta_i)
-  std::array<double, 3> w_design;  // the same for the scheduled drive's design orientation
-  double climb;                    // t . z
-  double z_mm;                     // height of the body centre
+  std::array<double, 3> normal_n;        // from the suspension model
+  std::array<double, 3> compression_mm;  // mean of the two linkages
+  std::array<double, 3> w;               // ground-speed weights 1 - kappa r cos(theta_i)
+  std::array<double, 3> w_design;        // the same for the scheduled drive's design orientation
+  double climb;                          // t . z
+  double z_mm;                           // height of the body centre
   /// The springs' energy at the pose, U = sum over linkages of k c^2 / 2 (J), and the force the
   /// wall pushes the body back with as it moves on, -dU/ds (N): the slope of U's interpolant.
   double spring_j = 0, spring_force_n = 0;
@@ -50,6 +51,7 @@ class Table {
       for (int i = 0; i < 3; ++i) {
         st.normal_n[i] = p.modules[i].normal_n, st.w[i] = 0, st.w_design[i] = 0;
         const double cf = p.modules[i].c_front, cr = p.modules[i].c_rear;
+        st.compression_mm[i] = 0.5 * (cf + cr);
         st.spring_j += 1e-3 * 0.5 * k_spring * (cf * cf + cr * cr);  // N mm -> J
       }
       for (int k = 0; k < kSub; ++k) {
@@ -96,6 +98,7 @@ class Table {
     o.s_mm = s_mm;
     for (int i = 0; i < 3; ++i) {
       o.normal_n[i] = std::max(0.0, interp([i](const Station& r) { return r.normal_n[i]; }));
+      o.compression_mm[i] = interp([i](const Station& r) { return r.compression_mm[i]; });
       o.w[i] = interp([i](const Station& r) { return r.w[i]; });
       o.w_design[i] = interp([i](const Station& r) { return r.w_design[i]; });
     }
@@ -123,9 +126,27 @@ class Table {
 
 }  // namespace
 
+void AddTrainWork(const robot::Robot& robot, double p, double h, Energy* e) {
+  const double pm = p >= 0 ? p / robot.gear_efficiency_forward : p * robot.gear_efficiency_back;
+  (pm >= 0 ? e->motor_driving_j : e->motor_fed_back_j) += std::abs(pm) * h;
+  e->gear_loss_j += (pm - p) * h;
+  e->motor_j = e->motor_driving_j - e->motor_fed_back_j;
+}
+
+void CloseRun(const SimOptions& opt, double t, double s_mm, double start_s_mm, SimSummary* sum) {
+  if (!sum->completed && !sum->stopped) {
+    sum->traverse_time_s = t;
+    sum->stalled = true;
+  }
+  if (sum->stopped) sum->stop_reason = opt.stop_reason;
+  sum->stop_s_mm = sum->stopped ? opt.stop_s_mm : s_mm;
+  sum->distance_mm = std::min(s_mm, sum->stop_s_mm) - start_s_mm;
+}
+
 double Energy::BalanceError() const {
   if (motor_j == 0) return 0;
-  return (motor_j - gear_loss_j - potential_j - kinetic_j - slip_j - rolling_j - spring_j) /
+  return (motor_j - gear_loss_j - potential_j - kinetic_j - slip_j - rolling_j - spring_j -
+          damping_j - contact_j) /
          motor_j;
 }
 
@@ -180,9 +201,14 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     double rolling = 0;
     Station st;
   };
+  // The station at the last body position asked for: the Newton's finite-difference columns in
+  // v and in the output coordinates keep the position, so they reuse it.
+  double station_s = std::numeric_limits<double>::quiet_NaN();
+  Station station;
   auto eval = [&](const Eigen::VectorXd& x) {
     Eval e;
-    e.st = table.At(1e3 * x[0]);
+    if (!(x[0] == station_s)) station = table.At(1e3 * x[0]), station_s = x[0];
+    e.st = station;
     const double v = x[1];
     e.omega = omega_of(x, e.st);
     double sum_n = 0, push = 0;
@@ -233,6 +259,13 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   const double dt = opt.dt_s;
   Eval cur = eval(x);
   double t = 0;
+  BendMeter bends(route, robot);
+  auto meter = [&](double h, const Eval& e) {
+    std::array<double, 3> u;
+    for (int i = 0; i < 3; ++i) u[i] = 1e3 * rho * e.omega[i];
+    bends.Add(h, 1e3 * x[0], u, e.st.compression_mm, e.st.normal_n);
+  };
+  meter(0, cur);
   std::array<double, 3> slip2{};
   auto record = [&](const Eval& e, double power, double v) {
     if (!opt.record) return;
@@ -246,6 +279,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       smp.slip_mm_s[i] = 1e3 * e.slip[i];
       smp.force_n[i] = e.force[i];
       smp.normal_n[i] = e.st.normal_n[i];
+      smp.compression_mm[i] = e.st.compression_mm[i];
     }
     smp.motor_power_w = power;
     smp.spring_force_n = e.st.spring_force_n;
@@ -345,13 +379,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       } else {
         p_out[0] = power;
       }
-      for (double p : p_out) {
-        const double pm =
-            p >= 0 ? p / robot.gear_efficiency_forward : p * robot.gear_efficiency_back;
-        (pm >= 0 ? sum.energy.motor_driving_j : sum.energy.motor_fed_back_j) +=
-            std::abs(pm) * step_h;
-        sum.energy.gear_loss_j += (pm - p) * step_h;
-      }
+      for (double p : p_out) AddTrainWork(robot, p, step_h, &sum.energy);
     }
     sum.energy.motor_j = sum.energy.motor_driving_j - sum.energy.motor_fed_back_j;
     sum.energy.rolling_j += ey.rolling * v_new * step_h;
@@ -367,6 +395,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     cur = ey;
     t += step_h;
     record(cur, power, v_new);
+    meter(step_h, cur);
+    ++sum.steps;
     if (x[0] >= s_end) {
       // The crossing time within the step.
       double frac = (s_end - s_old) / (x[0] - s_old);
@@ -376,13 +406,8 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       break;
     }
   }
-  if (!sum.completed && !sum.stopped) {
-    sum.traverse_time_s = t;
-    sum.stalled = true;
-  }
-  if (sum.stopped) sum.stop_reason = opt.stop_reason;
-  sum.stop_s_mm = sum.stopped ? opt.stop_s_mm : 1e3 * x[0];
-  sum.distance_mm = std::min(1e3 * x[0], sum.stop_s_mm) - tl.start_s_mm;
+  CloseRun(opt, t, 1e3 * x[0], tl.start_s_mm, &sum);
+  sum.bends = bends.Finish();
   for (int i = 0; i < 3; ++i) sum.rms_slip_mm_s[i] = 1e3 * std::sqrt(slip2[i] / std::max(t, 1e-12));
   // Static climbing margin of this layout along the route.
   sum.climb_margin = std::numeric_limits<double>::infinity();

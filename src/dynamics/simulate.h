@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics/bends.h"
 #include "dynamics/drive.h"
 #include "mechanics/wall.h"
 #include "network/route.h"
@@ -36,6 +37,7 @@ struct SimOptions {
 struct Sample {
   double t_s = 0, s_mm = 0, v_mm_s = 0;
   std::array<double, 3> u_mm_s{}, g_mm_s{}, slip_mm_s{}, force_n{}, normal_n{};
+  std::array<double, 3> compression_mm{};  ///< each module's mean linkage compression
   double motor_torque_nm = 0, motor_power_w = 0, motor_rpm = 0;
   double spring_force_n = 0;  ///< the wall's push-back along the pipe, -dU/ds (docs/model.md §5)
 };
@@ -53,6 +55,9 @@ struct Energy {
   /// The work the robot did against the wall's push-back -dU/ds along the way (the equation of
   /// motion's term, integrated as the integrator steps): equals spring_j to the step's accuracy.
   double spring_work_j = 0;
+  /// Multibody engine only (the reduced model is quasi-static across the pipe): the linkage
+  /// dampers' loss, and the work the wall's normal forces take into the compliant contacts.
+  double damping_j = 0, contact_j = 0;
   double BalanceError() const;  ///< (motor - gear loss - the others) / motor
 };
 
@@ -70,12 +75,29 @@ struct SimSummary {
   double lost_mm = 0;  ///< integral of the mean slip: how far the tracks ran ahead of the body
   double climb_margin =
       0;  ///< least (traction capacity of the layout) / (weight along the pipe + rolling) in climbs
+  long steps = 0;  ///< integrator steps taken
+  /// Multibody: steps on which the exact (Dantzig) constraint solver failed and Bullet's
+  /// iterative one stood in (docs/model.md §9); 0 for the reduced model.
+  long solver_fallbacks = 0;
+  /// Track speeds, compressions and normal forces in each bend (dynamics/bends.h).
+  std::vector<BendStat> bends;
 };
 
 struct SimResult {
   std::vector<Sample> series;
   SimSummary summary;
 };
+
+/// The gear train between the motor and the outputs (docs/model.md §5): adds the work over a
+/// step of h seconds in which the outputs take power p_out_w (negative: they drive the train
+/// back) to the motor's driving / fed-back work and the train's loss.
+void AddTrainWork(const robot::Robot& robot, double p_out_w, double h, Energy* e);
+
+/// Ends a run at time t_s with the body centre at s_mm (either engine): a run that neither
+/// completed nor stopped at the verdicts' stop stalled; fills the stop, its reason and the
+/// distance from the start.
+void CloseRun(const SimOptions& options, double t_s, double s_mm, double start_s_mm,
+              SimSummary* summary);
 
 SimResult Simulate(const network::Route& route, const robot::Robot& robot,
                    const mechanics::WallModel& wall, double mu_deg, const SimOptions& options);

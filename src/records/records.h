@@ -117,6 +117,7 @@ std::vector<std::string> CheckSummary(const CheckRun& c);
 struct Simulation {
   dynamics::Layout layout;
   const dynamics::SimResult* result = nullptr;
+  std::string engine = "reduced";  ///< "reduced" or "multibody" (docs/model.md §5, §9)
 };
 struct SimulateRun {
   const network::Route* route = nullptr;
@@ -124,6 +125,9 @@ struct SimulateRun {
   double dt_ms = 0;
   bool compare = false;  ///< "drives": [...] rather than one "drive"
   std::vector<Simulation> runs;
+  /// `--compare-engines`: "engines": [...] (one drive, each engine) rather than one "summary".
+  bool compare_engines = false;
+  std::string multibody_engine;  ///< the multibody engine's name and version, when one ran
 };
 void WriteSimulateJson(JsonWriter& w, const SimulateRun& s);
 void WriteSimulateText(std::ostream& os, const SimulateRun& s);

@@ -15,6 +15,26 @@ using format::Round;
 
 void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   w.BeginObject();
+  // The bends: track speeds over each bend's core, compressions and normal forces at its middle.
+  w.Key("bends").BeginArray();
+  for (const auto& b : s.bends) {
+    w.BeginObject()
+        .Field("angle_deg", Round(b.angle_deg, 3))
+        .Field("core_from_mm", Round(b.s0_mm, 2))
+        .Field("core_to_mm", Round(b.s1_mm, 2))
+        .Field("covered", b.covered)
+        .Field("index", b.fitting);
+    w.Key("tracks").BeginArray();
+    for (int i = 0; i < 3; ++i)
+      w.BeginObject()
+          .Field("compression_mm", Round(b.mid_compression_mm[i], 4))
+          .Field("id", TrackName(i))
+          .Field("normal_n", Round(b.mid_normal_n[i], 3))
+          .Field("speed_mm_s", Round(b.mean_u_mm_s[i], 4))
+          .EndObject();
+    w.EndArray().EndObject();
+  }
+  w.EndArray();
   if (std::isfinite(s.climb_margin))
     w.Field("climb_margin", Round(s.climb_margin, 4));
   else
@@ -23,6 +43,8 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
   w.Key("energy")
       .BeginObject()
       .Field("balance_error", Round(s.energy.BalanceError(), 6))
+      .Field("contact_J", Round(s.energy.contact_j, 5))
+      .Field("damping_J", Round(s.energy.damping_j, 5))
       .Field("gear_loss_J", Round(s.energy.gear_loss_j, 5))
       .Field("kinetic_J", Round(s.energy.kinetic_j, 6))
       .Field("motor_J", Round(s.energy.motor_j, 5))
@@ -35,7 +57,8 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
       .Field("spring_J", Round(s.energy.spring_j, 5))
       .EndObject();
   w.Field("kinematic_time_s", Round(s.kinematic_time_s, 4)).Field("lost_mm", Round(s.lost_mm, 4));
-  w.Field("stalled", s.stalled);
+  w.Field("solver_fallbacks", s.solver_fallbacks).Field("stalled", s.stalled);
+  w.Field("steps", s.steps);
   w.Key("stopped_by");
   if (s.stopped)
     w.BeginObject().Field("check", s.stop_reason).Field("s_mm", Round(s.stop_s_mm, 2)).EndObject();
@@ -62,6 +85,23 @@ void SummaryJson(JsonWriter& w, const dynamics::SimSummary& s) {
 void WriteSimulateJson(JsonWriter& w, const SimulateRun& s) {
   const network::Network& net = s.route->network();
   w.BeginObject();
+  if (s.compare_engines) {
+    w.Field("drive", dynamics::ToString(s.runs.front().layout));
+    w.Field("dt_ms", s.dt_ms);
+    w.Key("engines").BeginArray();
+    for (const auto& r : s.runs) {
+      w.BeginObject().Field("engine", r.engine);
+      if (r.engine == "multibody") w.Field("engine_name", s.multibody_engine);
+      w.Key("summary");
+      SummaryJson(w, r.result->summary);
+      w.EndObject();
+    }
+    w.EndArray();
+    w.Field("file", net.file).Field("format", "pipeclimb-simulate/2");
+    w.Field("mu_deg", s.mu_deg).Field("name", net.name);
+    w.EndObject();
+    return;
+  }
   if (s.compare) {
     w.Key("drives").BeginArray();
     for (const auto& r : s.runs) {
@@ -73,7 +113,12 @@ void WriteSimulateJson(JsonWriter& w, const SimulateRun& s) {
   } else {
     w.Field("drive", dynamics::ToString(s.runs.front().layout));
   }
-  w.Field("dt_ms", s.dt_ms).Field("file", net.file).Field("format", "pipeclimb-simulate/2");
+  w.Field("dt_ms", s.dt_ms);
+  if (!s.compare) {
+    w.Field("engine", s.runs.front().engine);
+    if (s.runs.front().engine == "multibody") w.Field("engine_name", s.multibody_engine);
+  }
+  w.Field("file", net.file).Field("format", "pipeclimb-simulate/2");
   w.Field("mu_deg", s.mu_deg).Field("name", net.name);
   if (!s.compare) {
     w.Key("summary");
@@ -85,9 +130,14 @@ void WriteSimulateJson(JsonWriter& w, const SimulateRun& s) {
 void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
   const network::Network& net = s.route->network();
   os << net.name << "  (" << net.file << "), mu = " << Fixed(s.mu_deg, 1) << " deg, step "
-     << Fixed(s.dt_ms, 2) << " ms\n\n";
+     << Fixed(s.dt_ms, 2) << " ms";
+  if (!s.multibody_engine.empty()) os << "; multibody: " << s.multibody_engine;
+  os << "\n\n";
   std::vector<std::string> header = {"quantity"};
-  for (const auto& r : s.runs) header.push_back(std::string(dynamics::ToString(r.layout)));
+  for (const auto& r : s.runs)
+    header.push_back(s.compare_engines ? r.engine
+                                       : std::string(dynamics::ToString(r.layout)) +
+                                             (r.engine == "reduced" ? "" : " (" + r.engine + ")"));
   TextTable t(header);
   auto row = [&](const std::string& name, auto get) {
     std::vector<std::string> cells = {name};
@@ -119,6 +169,26 @@ void WriteSimulateText(std::ostream& os, const SimulateRun& s) {
     row("rms / max slip " + TrackName(i) + " mm/s", [i](const auto& x) {
       return Fixed(x.rms_slip_mm_s[i], 3) + " / " + Fixed(x.max_slip_mm_s[i], 2);
     });
+  row("linkage damping / contact J", [](const auto& x) {
+    return Fixed(x.energy.damping_j, 3) + " / " + Fixed(x.energy.contact_j, 3);
+  });
+  // Bends: the mean track speeds over each bend's core, the compressions at its middle.
+  if (!s.runs.empty())
+    for (size_t b = 0; b < s.runs.front().result->summary.bends.size(); ++b) {
+      const auto& bend = s.runs.front().result->summary.bends[b];
+      const std::string name =
+          "route[" + std::to_string(bend.fitting) + "] " + Fixed(bend.angle_deg, 0) + " deg bend";
+      row(name + " speeds A/B/C mm/s", [b](const auto& x) {
+        if (b >= x.bends.size() || !x.bends[b].covered) return std::string("-");
+        const auto& u = x.bends[b].mean_u_mm_s;
+        return Fixed(u[0], 2) + " / " + Fixed(u[1], 2) + " / " + Fixed(u[2], 2);
+      });
+      row(name + " mid compression mm", [b](const auto& x) {
+        if (b >= x.bends.size() || !x.bends[b].covered) return std::string("-");
+        const auto& c = x.bends[b].mid_compression_mm;
+        return Fixed(c[0], 2) + " / " + Fixed(c[1], 2) + " / " + Fixed(c[2], 2);
+      });
+    }
   row("climb margin x",
       [](const auto& x) { return std::isfinite(x.climb_margin) ? Fixed(x.climb_margin, 3) : "-"; });
   t.Print(os);

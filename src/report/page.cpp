@@ -192,7 +192,8 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     render::RenderNetwork(scene, ro);
     // Drives under load: simulate.json = `simulate NET --mu R --compare --json`, and
     // simulate_3ood.csv = `simulate NET --mu R --csv F`.
-    records::SimulateRun sims{&route, opt.render_mu_deg, 10, true, {}};
+    records::SimulateRun sims;
+    sims.route = &route, sims.mu_deg = opt.render_mu_deg, sims.dt_ms = 10, sims.compare = true;
     list drives;
     for (const auto& [layout, sim] : scene.drives) {
       sims.runs.push_back({layout, sim});

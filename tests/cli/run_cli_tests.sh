@@ -296,6 +296,36 @@ run simulate "$NET" --dt-ms 0
 expect_err simulate_bad_step 2 '--dt-ms'
 run simulate tests/bad/nps_11.json
 expect_err simulate_bad_network 2 'tests/bad/nps_11\.json:4:20: pipe\.nps'
+# The multibody engine's options (docs/model.md §9).
+run simulate "$NET" --engine rigid
+expect_err simulate_bad_engine 2 '--engine'
+run simulate "$NET" --engine multibody --drive scheduled
+expect_err simulate_multibody_scheduled 2 '--drive: scheduled is the reduced model'
+run simulate "$NET" --engine multibody --motor dc
+expect_err simulate_multibody_dc 2 '--motor: dc is the reduced model'
+run simulate "$NET" --compare --compare-engines
+expect_err simulate_compare_both 2 '--compare-engines'
+run simulate "$NET" --engine multibody --compare
+expect_err simulate_multibody_compare 2 '--engine: multibody runs one drive'
+run simulate "$NET" --engine multibody --mb-step-ms 0
+expect_err simulate_mb_bad_step 2 '--mb-step-ms'
+run simulate "$NET" --mb-step-ms 0.5
+expect_err simulate_mb_option_unused 2 "--mb-step-ms: is the multibody engine's"
+run simulate "$NET" --engine multibody --mb-contact-stiffness nan
+expect_err simulate_mb_bad_stiffness 2 '--mb-contact-stiffness'
+run simulate "$NET" --engine multibody --mb-mesh-tolerance-mm 5
+expect_err simulate_mb_bad_tolerance 2 '--mb-mesh-tolerance-mm'
+run simulate "$NET" --engine multibody --mb-lateral-friction maybe
+expect_err simulate_mb_bad_lateral 2 '--mb-lateral-friction'
+cat > "$TMP/riser.json" <<'JSON'
+{"format": "pipeclimb-network/1", "name": "riser", "pipe": {"id_mm": 276.0},
+ "start": {"point_mm": [0, 0, 0], "direction": [0, 0, 1]},
+ "route": [{"type": "pipe", "length_mm": 400}]}
+JSON
+run simulate "$TMP/riser.json" --compare-engines --json
+if [ "$RC" -eq 0 ] && grep -q '"engine": "multibody"' "$OUT" && grep -q '"engine_name": "Bullet' "$OUT" &&
+   grep -q '"engine": "reduced"' "$OUT"; then ok simulate_compare_engines
+else fail simulate_compare_engines "rc $RC; $(short "$(head -c 300 "$OUT" | tr '\n' ' ')")"; fi
 
 # ---------------------------------------------------------------------------------------------
 # 4e. render (issue 6): files written headless; bad options write nothing.
