@@ -9,7 +9,6 @@
 #include "cli/options.h"
 #include "core/format.h"
 #include "core/limits.h"
-#include "geometry/bore.h"
 #include "multibody/multibody.h"
 #include "records/records.h"
 
@@ -99,8 +98,6 @@ int RunSimulate(const SimulateOptions& opt) {
   run.route = &study.route(), run.mu_deg = opt.mu_deg, run.dt_ms = opt.dt_ms;
   run.compare = opt.compare;
   run.compare_engines = opt.compare_engines;
-  std::unique_ptr<geometry::Bore> mb_bore;
-  dynamics::SimResult mb_result;
   for (auto l : layouts) {
     if (opt.motor == "dc" && !opt.compare && l == dynamics::Layout::kScheduled)
       throw InputError("command line", {}, "--motor",
@@ -115,15 +112,7 @@ int RunSimulate(const SimulateOptions& opt) {
     if (opt.engine == "reduced" || opt.compare_engines)
       run.runs.push_back({l, &study.Simulate(opt.mu_deg, so), "reduced"});
     if (multibody) {
-      // The engine's own mesh of the bore: finer than the study's (docs/model.md §9).
-      mb_bore = std::make_unique<geometry::Bore>(study.route(),
-                                                 geometry::MeshOptions{opt.mb_mesh_tolerance_mm});
-      so.stop_s_mm = study.Simulate(opt.mu_deg, so).summary.stopped
-                         ? study.Simulate(opt.mu_deg, so).summary.stop_s_mm
-                         : so.stop_s_mm;
-      mb_result =
-          multibody::Simulate(study.route(), robot, mb_bore->RouteMesh(), opt.mu_deg, so, eng);
-      run.runs.push_back({l, &mb_result, "multibody"});
+      run.runs.push_back({l, &study.SimulateMultibody(opt.mu_deg, so, eng), "multibody"});
       run.multibody_engine = multibody::EngineName();
     }
   }

@@ -2,7 +2,9 @@
 // preload and the bend compressions) beside the ones the study computes, with the reason for
 // each difference.
 #include <algorithm>
+#include <cmath>
 
+#include "multibody/multibody.h"
 #include "report/internal.h"
 
 namespace pipeclimb::report::detail {
@@ -66,6 +68,50 @@ data PaperComparison(study::Study& study) {
       F(lo - 1.5, 2) + " to " + F(hi - 1.5, 2) + " mm",
       "rigid bars on a straight chord (ours) against the paper's independent roller wheels (MSC "
       "Adams); middles of both bends, μ 0, 30, 60");
+  // Bend track speeds: Table I, the paper's MSC Adams averages, and both engines (the mean over
+  // the elbow's core, docs/model.md §5 "Bends"; the multibody engine, §9).
+  const double adams[3][3] = {{33.62, 58.7, 57.8}, {37.3, 63.8, 50.3}, {40.2, 68.5, 41.3}};
+  auto speeds = [](const double* u) {
+    return F(u[0], 2) + " / " + F(u[1], 2) + " / " + F(u[2], 2);
+  };
+  auto worst = [&](const double* u, const double* ref) {
+    double w = 0;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(u[i] / ref[i] - 1) > std::abs(w)) w = u[i] / ref[i] - 1;
+    return F(100 * w, 1) + " %";
+  };
+  for (int k = 0; k < 3; ++k) {
+    const auto& t = paths.orientations[k].fittings[1].tracks;
+    const double table[3] = {t[0].speed_mm_s, t[1].speed_mm_s, t[2].speed_mm_s};
+    dynamics::SimOptions so;
+    so.record = false;
+    const dynamics::SimSummary& red = study.Simulate(mus[k], so).summary;
+    std::string ours = "Table I " + speeds(table);
+    std::string diff = "Table I " + worst(table, adams[k]);
+    if (!red.bends.empty() && red.bends[0].covered) {
+      ours += " · reduced " + speeds(red.bends[0].mean_u_mm_s.data());
+      diff += ", reduced " + worst(red.bends[0].mean_u_mm_s.data(), adams[k]);
+    }
+    if (multibody::Available()) {
+      const dynamics::SimSummary& mb = study.SimulateMultibody(mus[k], so).summary;
+      if (!mb.bends.empty() && mb.bends[0].covered) {
+        ours += " · multibody " + speeds(mb.bends[0].mean_u_mm_s.data());
+        diff += ", multibody " + worst(mb.bends[0].mean_u_mm_s.data(), adams[k]);
+      } else {
+        const bool before = mb.bends.empty() || mb.stop_s_mm < mb.bends[0].s0_mm;
+        ours += " · multibody: stalls at s = " + F(mb.stop_s_mm, 0) + " mm, " +
+                (before ? "before the elbow's core" : "in the elbow");
+      }
+    } else {
+      ours += " · multibody: not built";
+    }
+    add("elbow track speeds A / B / C, μ = " + F(mus[k], 0) + "° (Adams)", speeds(adams[k]), ours,
+        diff,
+        "Adams: the paper's averages (its own error to Table I is up to 3.8 %, and not mirror "
+        "symmetric); the multibody engine's rigid bars on Coulomb rollers cannot turn into a bend "
+        "without sliding sideways and wedge where the reduced model's poses let the tracks slide "
+        "freely (README, \"An independent check\")");
+  }
   data paper;
   paper.set("rows", rows);
   return paper;

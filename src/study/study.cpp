@@ -115,21 +115,44 @@ mechanics::OrientationEnvelope Study::Poses(double mu_deg, const std::vector<dou
   return mechanics::ComputeEnvelope(solver(), stations, mu_deg);
 }
 
+dynamics::SimOptions Study::StoppedAtReach(double mu_deg, const dynamics::SimOptions& o) {
+  // The robot stops where its verdicts stop it: the simulation ends at the reach.
+  dynamics::SimOptions so = o;
+  const verdicts::Traversal& t = Traverse(mu_deg);
+  if (!t.complete) {
+    so.stop_s_mm = t.reach_s;
+    so.stop_reason = std::string(verdicts::ToString(t.failure));
+  }
+  return so;
+}
+
 const dynamics::SimResult& Study::Simulate(double mu_deg, const dynamics::SimOptions& o) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   const std::string key = SimKey(mu_deg, o);
   auto& slot = simulations_[key];
   if (!slot || (o.record && slot->series.empty())) {
     timeline();
-    // The robot stops where its verdicts stop it: the simulation ends at the reach.
-    dynamics::SimOptions so = o;
-    const verdicts::Traversal& t = Traverse(mu_deg);
-    if (!t.complete) {
-      so.stop_s_mm = t.reach_s;
-      so.stop_reason = std::string(verdicts::ToString(t.failure));
-    }
     slot = std::make_unique<dynamics::SimResult>(
-        dynamics::Simulate(*route_, robot_, wall(), mu_deg, so));
+        dynamics::Simulate(*route_, robot_, wall(), mu_deg, StoppedAtReach(mu_deg, o)));
+  }
+  return *slot;
+}
+
+const dynamics::SimResult& Study::SimulateMultibody(double mu_deg, const dynamics::SimOptions& o,
+                                                    const multibody::EngineOptions& e) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  const std::string key =
+      SimKey(mu_deg, o) + "|" +
+      Key({e.step_s, e.contact_stiffness_n_m, e.contact_damping_ratio, e.mesh_tolerance_mm,
+           e.stop_stiffness_factor, e.linkage_damping_ratio, e.lateral_friction ? 1.0 : 0.0,
+           e.side_centring_n_m, e.constraint_cfm, static_cast<double>(e.solver_iterations)});
+  auto& slot = multibody_[key];
+  if (!slot || (o.record && slot->series.empty())) {
+    if (!multibody_bore_ || multibody_bore_->tolerance_mm() != e.mesh_tolerance_mm)
+      multibody_bore_ =
+          std::make_unique<geometry::Bore>(*route_, geometry::MeshOptions{e.mesh_tolerance_mm});
+    slot = std::make_unique<dynamics::SimResult>(multibody::Simulate(
+        *route_, robot_, multibody_bore_->RouteMesh(), mu_deg, StoppedAtReach(mu_deg, o), e));
   }
   return *slot;
 }

@@ -19,6 +19,7 @@
 #include "kinematics/paths.h"
 #include "mechanics/poses.h"
 #include "mechanics/wall.h"
+#include "multibody/multibody.h"
 #include "network/route.h"
 #include "pcf/pcf.h"
 #include "records/records.h"
@@ -75,12 +76,20 @@ class Study {
   mechanics::OrientationEnvelope Poses(double mu_deg, const std::vector<double>& stations);
   /// One drive's simulation. A result that records its series also serves a request without.
   const dynamics::SimResult& Simulate(double mu_deg, const dynamics::SimOptions& options);
+  /// The same drive by the multibody engine (docs/model.md §9), on its own bore mesh (meshed at
+  /// the engine's tolerance on first use), stopped where the verdicts stop the robot. Throws
+  /// InputError when the engine is not built in.
+  const dynamics::SimResult& SimulateMultibody(double mu_deg, const dynamics::SimOptions& options,
+                                               const multibody::EngineOptions& engine = {});
 
   /// Is this the paper's test network (by its route: the riser, 90° elbow, run, 180° return and
   /// run of 276 mm bore and R 419 mm), whatever its file is called?
   bool IsPaperNetwork() const;
 
  private:
+  /// The options with the stop where the verdicts stop the robot at this orientation.
+  dynamics::SimOptions StoppedAtReach(double mu_deg, const dynamics::SimOptions& options);
+
   std::string path_;
   robot::Robot robot_;
   Options options_;
@@ -96,6 +105,8 @@ class Study {
   std::map<std::string, std::unique_ptr<verdicts::Traversal>> traversals_;
   std::map<std::string, std::unique_ptr<mechanics::OrientationEnvelope>> envelopes_;
   std::map<std::string, std::unique_ptr<dynamics::SimResult>> simulations_;
+  std::unique_ptr<geometry::Bore> multibody_bore_;
+  std::map<std::string, std::unique_ptr<dynamics::SimResult>> multibody_;
 };
 
 }  // namespace pipeclimb::study
