@@ -15,4 +15,7 @@ export LSAN_OPTIONS=suppressions=$here/tests/sanitizer/lsan.supp:print_suppressi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The two report tests (label "heavy") run a dozen full reports each: under ASan that is ten
 # minutes of rendering the unit and hardening tests already cover; the plain build runs them.
+# The CLI tests' per-invocation hang guard (120 s) is for the plain build; the instrumented one
+# runs several times slower (a paper-network report with its multibody runs takes over 120 s).
+export PIPECLIMB_TEST_TIMEOUT=${PIPECLIMB_TEST_TIMEOUT:-600}
 ctest --test-dir "$build" --output-on-failure -j2 -LE heavy

@@ -86,6 +86,9 @@ data PaperComparison(study::Study& study) {
     dynamics::SimOptions so;
     so.record = false;
     const dynamics::SimSummary& red = study.Simulate(mus[k], so).summary;
+    // The comparison is the elbow's: the multibody run ends where the elbow does.
+    so.stop_s_mm = route.fittings()[1].s1;
+    so.stop_reason = "the end of the elbow (the paper section compares the elbow)";
     std::string ours = "Table I " + speeds(table);
     std::string diff = "Table I " + worst(table, adams[k]);
     if (!red.bends.empty() && red.bends[0].covered) {

@@ -20,7 +20,8 @@ std::string Key(const std::vector<double>& xs) {
 
 std::string SimKey(double mu, const dynamics::SimOptions& o) {
   return Key({mu, static_cast<double>(o.layout), static_cast<double>(o.cascade_z), o.design_mu_deg,
-              o.dt_s, o.station_step_mm, o.time_limit_factor, o.dc_motor ? 1.0 : 0.0});
+              o.dt_s, o.station_step_mm, o.time_limit_factor, o.dc_motor ? 1.0 : 0.0,
+              std::isfinite(o.stop_s_mm) ? o.stop_s_mm : -1.0});
 }
 
 }  // namespace
@@ -116,10 +117,11 @@ mechanics::OrientationEnvelope Study::Poses(double mu_deg, const std::vector<dou
 }
 
 dynamics::SimOptions Study::StoppedAtReach(double mu_deg, const dynamics::SimOptions& o) {
-  // The robot stops where its verdicts stop it: the simulation ends at the reach.
+  // The robot stops where its verdicts stop it: the simulation ends at the reach (or where the
+  // caller asked, when that comes first).
   dynamics::SimOptions so = o;
   const verdicts::Traversal& t = Traverse(mu_deg);
-  if (!t.complete) {
+  if (!t.complete && t.reach_s < so.stop_s_mm) {
     so.stop_s_mm = t.reach_s;
     so.stop_reason = std::string(verdicts::ToString(t.failure));
   }
