@@ -45,10 +45,12 @@ int RunSimulate(const SimulateOptions& opt) {
     throw InputError("command line", {}, "--compare-engines",
                      "compares the engines for one drive; not with --compare");
   const bool multibody = opt.engine == "multibody" || opt.compare_engines;
-  if (multibody && !multibody::Available())
-    throw InputError("command line", {}, opt.compare_engines ? "--compare-engines" : "--engine",
-                     "multibody: this pipeclimb was built without the multibody engine (install "
-                     "libbullet-dev and rebuild; scripts/setup.sh does)");
+  if (multibody) {
+    dynamics::SimOptions probe;
+    probe.layout = dynamics::ParseLayout(opt.drive);
+    probe.dc_motor = opt.motor == "dc";
+    multibody::CheckSupported(probe);
+  }
   for (const CLI::Option* o : opt.mb_options)
     if (!multibody && o->count() > 0)
       throw InputError("command line", {}, o->get_name(),
@@ -56,13 +58,6 @@ int RunSimulate(const SimulateOptions& opt) {
   if (multibody && opt.compare)
     throw InputError("command line", {}, "--engine",
                      "multibody runs one drive; --compare is the reduced model's");
-  if (multibody && opt.motor == "dc")
-    throw InputError("command line", {}, "--motor",
-                     "dc is the reduced model's only (the multibody engine's motor is a speed "
-                     "source)");
-  if (multibody && opt.drive == "scheduled")
-    throw InputError("command line", {}, "--drive",
-                     "scheduled is the reduced model's only (--engine reduced)");
   const int z = opt.cascade_z == "A" ? 0 : opt.cascade_z == "B" ? 1 : 2;
   const robot::Robot robot = LoadRobotOption(opt.robot);
   CheckOutputFiles({{"--csv", opt.csv}}, {opt.network, opt.robot});

@@ -26,16 +26,29 @@
 
 namespace pipeclimb::multibody {
 
+void CheckSupported(const dynamics::SimOptions& opt) {
+  if (!Available())
+    throw InputError("command line", {}, "--engine",
+                     "multibody: this pipeclimb was built without the multibody engine "
+                     "(install libbullet-dev and rebuild; scripts/setup.sh does)");
+  if (opt.layout == dynamics::Layout::kScheduled)
+    throw InputError("command line", {}, "--drive",
+                     "scheduled is the reduced model's only (--engine reduced)");
+  if (opt.dc_motor)
+    throw InputError("command line", {}, "--motor",
+                     "dc is the reduced model's only (the multibody engine's motor is a speed "
+                     "source)");
+}
+
 #ifndef PIPECLIMB_HAVE_BULLET
 
 bool Available() { return false; }
 std::string EngineName() { return "none (built without libbullet-dev)"; }
 dynamics::SimResult Simulate(const network::Route&, const robot::Robot&,
-                             const geometry::TriangleMesh&, double, const dynamics::SimOptions&,
+                             const geometry::TriangleMesh&, double, const dynamics::SimOptions& opt,
                              const EngineOptions&) {
-  throw InputError("command line", {}, "--engine",
-                   "multibody: this pipeclimb was built without the multibody engine "
-                   "(install libbullet-dev and rebuild; scripts/setup.sh does)");
+  CheckSupported(opt);  // throws: not built
+  return {};
 }
 
 #else
@@ -131,13 +144,7 @@ double Project(const network::Route& route, const Eigen::Vector3d& p, double s) 
 dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& robot,
                              const geometry::TriangleMesh& bore, double mu_deg,
                              const dynamics::SimOptions& opt, const EngineOptions& eng) {
-  using dynamics::Layout;
-  if (opt.layout == Layout::kScheduled)
-    throw InputError("command line", {}, "--drive",
-                     "scheduled is the reduced model's only (--engine reduced)");
-  if (opt.dc_motor)
-    throw InputError("command line", {}, "--motor",
-                     "dc is the reduced model's only (--engine reduced)");
+  CheckSupported(opt);
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
   const double Rs = 0.5e-3 * robot.sprocket_diameter_mm;  // roller radius = sprocket's, m
   const double w_out = robot.OutputRadPerS();
@@ -274,7 +281,7 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
   mb->forwardKinematics(scratch_q, scratch_m);
   auto sphere = std::make_unique<btSphereShape>(Rs);
   std::vector<std::unique_ptr<btMultiBodyLinkCollider> > colliders;
-  std::vector<std::pair<int, int> > roller_of(static_cast<size_t>(links), {-1, -1});
+  std::vector<int> module_of(static_cast<size_t>(links), -1);  // a roller link's module
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < nr; ++j) {
       const int r = mods[static_cast<size_t>(i)].rollers[static_cast<size_t>(j)];
@@ -291,7 +298,7 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
       col->setWorldTransform(tr);
       world->addCollisionObject(col.get(), kRobot, kStatic);
       mb->getLink(r).m_collider = col.get();
-      roller_of[static_cast<size_t>(r)] = {i, j};
+      module_of[static_cast<size_t>(r)] = i;
       colliders.push_back(std::move(col));
     }
   mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
@@ -320,7 +327,7 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
 
   // ---- measurements
   struct Contact {
-    std::array<double, 3> normal_n{}, traction_n{}, slip_w{}, slip_m_s{};
+    std::array<double, 3> normal_n{}, traction_n{}, slip_m_s{};
     std::vector<double> roller_n;
     double slip_power = 0, normal_power = 0;
   };
@@ -349,7 +356,7 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
       if (!rc0) continue;
       const double sign = c0 ? 1 : -1;  // impulses act on body 0 along +normal
       const int l = rc0->m_link;
-      const auto [i, j] = roller_of[static_cast<size_t>(l)];
+      const int i = module_of[static_cast<size_t>(l)];
       if (i < 0) continue;
       const btMatrix3x3 Rl = world_rot(l);
       const btVector3 omega = Rl * lw[l + 1], vel = Rl * lv[l + 1];
@@ -479,9 +486,9 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
     // Rolling resistance: at each roller's centre against its motion along the body's axis (a
     // force on the articulated chain; a torque on the light roller's spin would act a step late,
     // after the solver, and swamp it).
+    // The link velocities are the last measure()'s (or kinetic()'s before the first step).
     double rolling_w = 0;
     {
-      link_vel();
       const btVector3 axis = mb->getBaseWorldTransform().getBasis().getColumn(0);
       for (const Module& md : mods)
         for (int r : md.rollers) {

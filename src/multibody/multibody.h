@@ -22,7 +22,8 @@ struct EngineOptions {
   double step_s = 1e-3;                ///< fixed time step
   double contact_stiffness_n_m = 3e5;  ///< roller on wall, per contact
   double contact_damping_ratio = 1.0;  ///< of the contact's critical damping (roller mass)
-  int solver_iterations = 60;          ///< the constraint solver's (projected Gauss-Seidel)
+  int solver_iterations =
+      60;  ///< Bullet's iterative solver's, where it stands in for the exact one
   double mesh_tolerance_mm = 0.05;     ///< the bore mesh's largest distance from the true wall
   double stop_stiffness_factor = 20;   ///< linkage stops: this many times the spring rate
   double linkage_damping_ratio = 0.3;  ///< of a module's critical radial damping
@@ -40,10 +41,13 @@ bool Available();
 /// What is used: "Bullet 3.24 (double precision), Featherstone multibody".
 std::string EngineName();
 
-/// Simulates the traverse. `bore` is the route's bore mesh (its port faces are ignored). The
-/// options' layout, cascade track, record, time limit and stop are honoured as in the reduced
-/// model; the scheduled drive and the DC motor line are the reduced model's only (throws
-/// InputError naming the option). Throws InputError when the engine is not built in.
+/// Throws InputError (naming the option) when the engine is not built in or cannot run these
+/// options: the scheduled drive and the DC motor line are the reduced model's only.
+void CheckSupported(const dynamics::SimOptions& options);
+
+/// Simulates the traverse (CheckSupported first). `bore` is the route's bore mesh (its port faces
+/// are ignored). The options' layout, cascade track, record, time limit and stop are honoured as in
+/// the reduced model.
 dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& robot,
                              const geometry::TriangleMesh& bore, double mu_deg,
                              const dynamics::SimOptions& options, const EngineOptions& engine);
