@@ -13,6 +13,23 @@ namespace pipeclimb::mechanics {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Evaluations on this thread: counted here and added to the solver's shared total once per
+// solve (an atomic add per evaluation made the two threads of a check contend for one cache line).
+thread_local long tl_evaluations = 0;
+
+// Adds this thread's evaluations since construction to `total` when it goes out of scope.
+class CountEvaluations {
+ public:
+  explicit CountEvaluations(std::atomic<long>& total) : total_(total), start_(tl_evaluations) {}
+  ~CountEvaluations() { total_.fetch_add(tl_evaluations - start_, std::memory_order_relaxed); }
+  CountEvaluations(const CountEvaluations&) = delete;
+  CountEvaluations& operator=(const CountEvaluations&) = delete;
+
+ private:
+  std::atomic<long>& total_;
+  long start_;
+};
+
 struct Constraint {
   double a_f, a_r, b;  // a_f c_f + a_r c_r >= b
 };
@@ -262,7 +279,7 @@ struct PoseSolver::Roll {
 PoseSolver::Eval PoseSolver::Evaluate(const network::Pose& pose, const Roll& roll,
                                       const BodyDof& dof,
                                       const std::array<uint32_t, 3>* lifted) const {
-  evaluations_.fetch_add(1, std::memory_order_relaxed);
+  ++tl_evaluations;
   Eval e;
   const network::Frame& f = pose.f;
   // The body frame: the route frame turned about omega = tilt_e1 e2 - tilt_e2 e1, which takes t
@@ -380,6 +397,7 @@ PoseState PoseSolver::Finish(const network::Pose& pose, double mu_deg, const Eva
 }
 
 PoseState PoseSolver::At(double s, double mu_deg, const BodyDof& dof) const {
+  const CountEvaluations count(evaluations_);
   const network::Pose pose = route_.At(s);
   const Eval e = Evaluate(pose, Roll(wall_, robot_, mu_deg, pose.s), dof);
   return Finish(pose, mu_deg, e, Converged(e.r));
@@ -387,6 +405,7 @@ PoseState PoseSolver::At(double s, double mu_deg, const BodyDof& dof) const {
 
 PoseState PoseSolver::Solve(double s, double mu_deg, const BodyDof& guess, SolverWarm* warm,
                             bool wide) const {
+  const CountEvaluations count(evaluations_);
   const network::Pose pose = route_.At(s);
   // Beyond these the body has fallen: nothing holds it within the bore.
   const double max_offset = pose.bore_radius, max_tilt = kLever * 0.5;
