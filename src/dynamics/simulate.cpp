@@ -12,6 +12,13 @@ namespace {
 
 constexpr double kG = units::kGravity;
 
+// The state has at most 2 + 4 entries (s, v, up to three free outputs and the motor speed):
+// sized at run time, stored in place (the integrator's many small vectors never reach the heap).
+constexpr int kMaxState = 6;
+using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxState, 1>;
+using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxState, kMaxState>;
+using Mat3N = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxState>;
+
 // What the dynamics needs at a body-centre station (s in mm).
 struct Station {
   double s_mm;
@@ -170,25 +177,25 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   const Eigen::Vector3d omega_p = drive.Particular();
   // Generalised speeds z: the free output motions (null space of C), and with a DC motor also the
   // input speed itself: omega = E z (+ omega_p for a speed source).
-  Eigen::MatrixXd E = drive.free;
+  Mat3N E = drive.free;
   if (opt.dc_motor) {
     E.conservativeResize(3, drive.free.cols() + 1);
     E.rightCols(drive.free.cols()) = drive.free;
     E.col(0) = omega_p / wu_nom;  // outputs per unit input speed
   }
-  const Eigen::MatrixXd Fr = E;
+  const Mat3N Fr = E;
   const int nq = static_cast<int>(E.cols());
   const bool prescribed = nq == 0;
-  Eigen::MatrixXd M = I * E.transpose() * E;
+  MatN M = I * E.transpose() * E;
   if (opt.dc_motor) M(0, 0) += robot.motor_inertia_kg_m2;
-  Eigen::MatrixXd Mq_inv;
+  MatN Mq_inv;
   if (nq > 0) Mq_inv = M.inverse();
   const double wnl = units::RadPerS(robot.motor_no_load_rpm);
   auto motor_torque = [&](double wu) { return robot.motor_stall_torque_nm * (1 - wu / wnl); };
 
   // State x = [s (m), v (m/s), q (free output coordinates)].
   const int nx = 2 + nq;
-  auto omega_of = [&](const Eigen::VectorXd& x, const Station& st) -> Eigen::Vector3d {
+  auto omega_of = [&](const VecN& x, const Station& st) -> Eigen::Vector3d {
     if (opt.layout == Layout::kScheduled)
       return w_out * Eigen::Vector3d(st.w_design[0], st.w_design[1], st.w_design[2]);
     if (prescribed) return omega_p;
@@ -196,16 +203,20 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     return omega_p + Fr * x.tail(nq);
   };
   struct Eval {
-    Eigen::VectorXd f;
+    VecN f;
     Eigen::Vector3d omega, force, slip, ground;
     double rolling = 0;
+    // Slopes of the traction and rolling laws at this state: d force_i / d slip_i and
+    // d rolling / d v (for the integrator's Jacobian).
+    Eigen::Vector3d dforce;
+    double drolling = 0;
     Station st;
   };
   // The station at the last body position asked for: the Newton's finite-difference columns in
   // v and in the output coordinates keep the position, so they reuse it.
   double station_s = std::numeric_limits<double>::quiet_NaN();
   Station station;
-  auto eval = [&](const Eigen::VectorXd& x) {
+  auto eval = [&](const VecN& x) {
     Eval e;
     if (!(x[0] == station_s)) station = table.At(1e3 * x[0]), station_s = x[0];
     e.st = station;
@@ -215,16 +226,20 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     for (int i = 0; i < 3; ++i) {
       e.ground[i] = v * e.st.w[i];
       e.slip[i] = rho * e.omega[i] - e.ground[i];
-      e.force[i] = mu_f * e.st.normal_n[i] * std::tanh(e.slip[i] / vc);
+      const double th = std::tanh(e.slip[i] / vc);
+      e.force[i] = mu_f * e.st.normal_n[i] * th;
+      e.dforce[i] = mu_f * e.st.normal_n[i] * (1 - th * th) / vc;
       push += e.force[i] * e.st.w[i];
       sum_n += e.st.normal_n[i];
     }
-    e.rolling = crr * sum_n * std::tanh(v / vc);
+    const double tv = std::tanh(v / vc);
+    e.rolling = crr * sum_n * tv;
+    e.drolling = crr * sum_n * (1 - tv * tv) / vc;
     e.f.resize(nx);
     e.f[0] = v;
     e.f[1] = (push - m * kG * e.st.climb - e.rolling + e.st.spring_force_n) / m;
     if (nq > 0) {
-      Eigen::VectorXd Q = Fr.transpose() * (-rho * e.force);
+      VecN Q = Fr.transpose() * (-rho * e.force);
       if (opt.dc_motor) Q[0] += motor_torque(x[2]);
       e.f.tail(nq) = Mq_inv * Q;
     }
@@ -241,7 +256,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     sum.climb_margin = std::numeric_limits<double>::quiet_NaN();
     return res;
   }
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(nx);
+  VecN x = VecN::Zero(nx);
   x[0] = 1e-3 * tl.start_s_mm;
   // A running start: outputs at the nominal speed and the body moving at the no-slip speed, as
   // when the robot enters the route from the pipe before it (a start from rest would add a
@@ -289,37 +304,82 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     res.series.push_back(smp);
   };
   record(cur, 0, x[1]);
-  Eigen::VectorXd scale(nx);
-  scale << 1e-3, 1e-3, Eigen::VectorXd::Constant(nq, 1e-2);
-  auto merit = [&](const Eigen::VectorXd& G) {
-    return (G.array() / scale.array()).matrix().squaredNorm();
+  VecN scale(nx);
+  scale << 1e-3, 1e-3, VecN::Constant(nq, 1e-2);
+  // d f / d y at y (ey = eval(y)): the column in s by a forward difference (the station moves:
+  // poses, weights, climb), the columns in v and in the output coordinates in closed form with
+  // the station fixed. Newton stops on the residual, never on the Jacobian, so a Jacobian error
+  // would cost iterations, not change the step's result.
+  const double dmotor = -robot.motor_stall_torque_nm / wnl;  // d motor torque / d input speed
+  auto dfdy = [&](const VecN& y, const Eval& ey) {
+    MatN A(nx, nx);
+    VecN yp = y;
+    const double d = 1e-8 * std::max(1.0, std::abs(y[0]));
+    yp[0] += d;
+    A.col(0) = (eval(yp).f - ey.f) / d;
+    // Outputs' speeds per free coordinate (none for the scheduled drive: set by the station).
+    Mat3N D = Fr;
+    if (opt.layout == Layout::kScheduled) D.setZero();
+    const Eigen::Vector3d w(ey.st.w[0], ey.st.w[1], ey.st.w[2]);
+    const Eigen::Vector3d gw = ey.dforce.cwiseProduct(w);
+    VecN dv = VecN::Zero(nx);
+    dv[0] = 1;
+    dv[1] = (-gw.dot(w) - ey.drolling) / m;
+    if (nq > 0) dv.tail(nq) = Mq_inv * (rho * (Fr.transpose() * gw));
+    A.col(1) = dv;
+    for (int j = 0; j < nq; ++j) {
+      const Eigen::Vector3d dslip = rho * D.col(j);
+      VecN dz = VecN::Zero(nx);
+      dz[1] = gw.dot(dslip) / m;
+      VecN dQ = -rho * (Fr.transpose() * ey.dforce.cwiseProduct(dslip));
+      if (opt.dc_motor && j == 0) dQ[0] += dmotor;
+      dz.tail(nq) = Mq_inv * dQ;
+      A.col(2 + j) = dz;
+    }
+    return A;
   };
-  // One backward-Euler step of size h: G(y) = y - x - h f(y) = 0 by Newton with a
-  // finite-difference Jacobian and a backtracking line search (the traction law saturates, so
-  // plain Newton overshoots). False when it does not converge.
-  auto solve = [&](double h, Eigen::VectorXd& y, Eval& ey) {
-    y = x;
-    ey = cur;
-    Eigen::VectorXd G = y - x - h * ey.f;
+  // One backward-Euler step of size h: y - x - h f(y) = 0. Its first row is linear, s = x_s +
+  // h v, so s is eliminated and Newton runs on u = (v, outputs) alone: s moves with v, by h dv,
+  // instead of being a free unknown a whole step v h away (where the normal forces' curvature in
+  // s made the full Newton step overshoot and the line search crawl). A backtracking line search
+  // on the scaled residual (the traction law saturates). False when it does not converge.
+  const int nu = nx - 1;
+  auto residual = [&](double h, const VecN& y, const Eval& ey) {
+    return VecN(y.tail(nu) - x.tail(nu) - h * ey.f.tail(nu));
+  };
+  auto merit = [&](const VecN& G) {
+    return (G.array() / scale.tail(nu).array()).matrix().squaredNorm();
+  };
+  auto solve = [&](double h, VecN& y, Eval& ey) {
+    auto at = [&](const VecN& u) {  // the state for u, s from the first row
+      VecN yy(nx);
+      yy[0] = x[0] + h * u[0];
+      yy.tail(nu) = u;
+      return yy;
+    };
+    VecN u = x.tail(nu);
+    y = at(u);
+    ey = eval(y);
+    VecN G = residual(h, y, ey);
     double phi = merit(G);
     for (int it = 0; it < 40; ++it) {
       if (phi < 1e-14) return true;  // |G| below 1e-7 of its scale
-      Eigen::MatrixXd J(nx, nx);
-      for (int c = 0; c < nx; ++c) {
-        Eigen::VectorXd yp = y;
-        double d = 1e-8 * std::max(1.0, std::abs(y[c]));
-        yp[c] += d;
-        J.col(c) = ((yp - x - h * eval(yp).f) - G) / d;
-      }
-      Eigen::VectorXd step = J.partialPivLu().solve(-G);
+      const MatN A = dfdy(y, ey);
+      // d G / d u = I - h (d f / d u + d f / d s h e_v), on the rows and columns of u.
+      MatN Bu = A.bottomRightCorner(nu, nu);
+      Bu.col(0) += h * A.col(0).tail(nu);
+      const MatN J = MatN::Identity(nu, nu) - h * Bu;
+      const VecN step = J.partialPivLu().solve(-G);
       double lam = 1;
       bool moved = false;
       for (int b = 0; b < 30 && !moved; ++b, lam *= 0.5) {
-        Eigen::VectorXd yt = y + lam * step;
+        const VecN ut = u + lam * step;
+        const VecN yt = at(ut);
         Eval et = eval(yt);
-        Eigen::VectorXd Gt = yt - x - h * et.f;
-        double pt = merit(Gt);
+        const VecN Gt = residual(h, yt, et);
+        const double pt = merit(Gt);
         if (pt < (1 - 1e-4 * lam) * phi) {
+          u = ut;
           y = yt;
           ey = et;
           G = Gt;
@@ -341,7 +401,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
       check_t = t + 1.0;
       check_s = x[0];
     }
-    Eigen::VectorXd y;
+    VecN y;
     Eval ey;
     if (!solve(h, y, ey)) {
       if (h > dt / 1024) {
