@@ -152,6 +152,41 @@ TEST_CASE("Multibody: friction across the tracks wedges the robot in the elbow a
   CHECK(Multibody(route, robot::DefaultRobot(), 0, off).summary.completed);
 }
 
+TEST_CASE(
+    "Multibody: with the bars free across, mu 60's compressions are the reduced's in both bends",
+    "[multibody]") {
+  if (!multibody::Available()) return NotBuilt();
+  // The reduced model's poses have no friction across the tracks. With it on, the multibody
+  // robot's mid-elbow compressions at mu 60 are 2.25 / 4.79 mm against the reduced 3.20 / 2.50
+  // (README): take it away (the bars slide across on a weak centring spring) and the two engines
+  // agree within 0.5 mm and 2 % in both bends, so that difference is the friction across.
+  Route route = Paper();
+  multibody::EngineOptions off;
+  off.lateral_friction = false;
+  SimResult mb = Multibody(route, robot::DefaultRobot(), 60, off);
+  SimResult red = Reduced(route, robot::DefaultRobot(), 60);
+  REQUIRE(mb.summary.completed);
+  REQUIRE(mb.summary.bends.size() == 2);
+  for (size_t b = 0; b < 2; ++b) {
+    REQUIRE(mb.summary.bends[b].covered);
+    for (int i = 0; i < 3; ++i) {
+      INFO("bend " << b << ", track " << i << ": multibody " << mb.summary.bends[b].mean_u_mm_s[i]
+                   << " mm/s, " << mb.summary.bends[b].mid_compression_mm[i] << " mm; reduced "
+                   << red.summary.bends[b].mean_u_mm_s[i] << " mm/s, "
+                   << red.summary.bends[b].mid_compression_mm[i] << " mm");
+      CHECK(RelDiff(mb.summary.bends[b].mean_u_mm_s[i], red.summary.bends[b].mean_u_mm_s[i]) <
+            0.02);
+      CHECK(std::abs(mb.summary.bends[b].mid_compression_mm[i] -
+                     red.summary.bends[b].mid_compression_mm[i]) < 0.5);
+    }
+  }
+  // With the friction across on, the elbow's compressions differ by more than that.
+  SimResult on = Multibody(route, robot::DefaultRobot(), 60);
+  REQUIRE(on.summary.completed);
+  CHECK(std::abs(on.summary.bends[0].mid_compression_mm[1] -
+                 red.summary.bends[0].mid_compression_mm[1]) > 1.0);
+}
+
 TEST_CASE("Multibody: the cascade's stall mass is 2/3 of the 3-OOD's, as in the reduced model",
           "[multibody]") {
   if (!multibody::Available()) return NotBuilt();
