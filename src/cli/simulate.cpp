@@ -176,7 +176,8 @@ void SetupSimulate(CLI::App& app, Runner* run) {
   opt->mb_options.push_back(
       sub->add_option("--mb-lateral-friction", opt->mb_lateral,
                       "Multibody: friction across the tracks reaches the body (on, default) or "
-                      "the bars slide across freely (off)")
+                      "each roller also rolls freely across its track (off: omni rollers, no "
+                      "force across, the reduced model's assumption)")
           ->check(CLI::IsMember({"on", "off"})));
   AddWallOptions(sub, &opt->wall);
   sub->callback([opt, run] { *run = [opt] { return RunSimulate(*opt); }; });

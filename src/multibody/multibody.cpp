@@ -117,12 +117,14 @@ class CouplingRow : public btMultiBodyConstraint {
 
 // Assumed split of the robot's mass (docs/model.md §9): the reduced model has one rigid body.
 constexpr double kSliderKg = 0.02, kBarKg = 0.23, kRollerKg = 0.05;
+// The hub of an omni roller's roll across (lateral friction off): light, not part of the split.
+constexpr double kAcrossKg = 1e-3, kAcrossI = 1e-8;
 
 struct Module {
   int slide = 0, bar = 0;
-  int side = -1;  ///< the bar's slide across the track (lateral friction off), or none
   std::vector<int> rollers;
-  Eigen::Vector3d u, w;  // stroke direction and roller axis, body frame
+  std::vector<int> across;  ///< each roller's roll across its track (lateral friction off)
+  Eigen::Vector3d u, w;     // stroke direction and roller axis, body frame
 };
 
 // The robot's nearest centreline arc length, by Newton from a guess.
@@ -155,13 +157,13 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
   const double crr = robot.rolling_resistance_coefficient;
   const double vc = 1e-3 * robot.creep_speed_mm_s;
   const int nr = static_cast<int>(robot.roller_offsets_mm.size());
-  const double m_module = kSliderKg + kBarKg + nr * kRollerKg;
+  const bool across = !eng.lateral_friction;  // omni rollers: no friction across the tracks
+  const double m_module = kSliderKg + kBarKg + nr * (kRollerKg + (across ? kAcrossKg : 0));
   const double m_chassis = robot.mass_kg - 3 * m_module;
   PC_DEMAND(m_chassis > 0.1 * robot.mass_kg, "the robot's mass leaves the chassis too little");
   // A module's radial mode: two springs on the module's mass; its damper is a share of critical.
   const double d_link = eng.linkage_damping_ratio * 2 * std::sqrt(2 * k * m_module) / 2;
   const double d_stop = 2 * std::sqrt(ks * m_module) * 0.5;
-  const double d_side = 2 * std::sqrt(eng.side_centring_n_m * (m_module - kSliderKg));
   const double dt = eng.step_s;
 
   // ---- the world
@@ -218,8 +220,7 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
   const auto u_world = kinematics::ModuleDirections(start.f, mu_deg);
   Eigen::Matrix3d R0;  // body frame -> world: columns t, e1, e2 at the start
   R0.col(0) = start.f.t, R0.col(1) = start.f.e1, R0.col(2) = start.f.e2;
-  const bool sides = !eng.lateral_friction;
-  const int links = 3 * (2 + (sides ? 1 : 0) + nr);
+  const int links = 3 * (2 + nr * (across ? 2 : 1));
   const double rc = robot.chassis_circumradius_mm * 1e-3, Lc = robot.chassis_length_mm * 1e-3;
   const btVector3 I_chassis(0.5 * m_chassis * rc * rc, m_chassis * (3 * rc * rc + Lc * Lc) / 12,
                             m_chassis * (3 * rc * rc + Lc * Lc) / 12);
@@ -238,22 +239,25 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
     md.slide = link++;
     mb->setupPrismatic(md.slide, kSliderKg, btVector3(1e-6, 1e-6, 1e-6), -1, id, Bt(md.u),
                        Bt(r0 * md.u), btVector3(0, 0, 0), true);
-    int parent = md.slide;
-    if (sides) {  // the bar slides across its track on the slider, held by a weak centring spring
-      md.side = link++;
-      mb->setupPrismatic(md.side, kSliderKg, btVector3(1e-6, 1e-6, 1e-6), md.slide, id, Bt(md.w),
-                         btVector3(0, 0, 0), btVector3(0, 0, 0), true);
-      parent = md.side;
-    }
     md.bar = link++;
     const double Ib = kBarKg * Lm * Lm / 12;
-    mb->setupRevolute(md.bar, kBarKg, btVector3(1e-5, Ib, Ib), parent, id, Bt(md.w),
+    mb->setupRevolute(md.bar, kBarKg, btVector3(1e-5, Ib, Ib), md.slide, id, Bt(md.w),
                       btVector3(0, 0, 0), btVector3(0, 0, 0), true);
     for (double x : robot.roller_offsets_mm) {
+      int parent_r = md.bar;
+      btVector3 at(1e-3 * x, 0, 0);
+      if (across) {  // the roll across: about the bar's own axis, through the roller's centre
+        const int a = link++;
+        md.across.push_back(a);
+        mb->setupRevolute(a, kAcrossKg, btVector3(kAcrossI, kAcrossI, kAcrossI), md.bar, id,
+                          btVector3(1, 0, 0), at, btVector3(0, 0, 0), true);
+        parent_r = a;
+        at = btVector3(0, 0, 0);
+      }
       const int r = link++;
       md.rollers.push_back(r);
-      mb->setupRevolute(r, kRollerKg, btVector3(I_roller, I_roller, I_roller), md.bar, id, Bt(md.w),
-                        btVector3(1e-3 * x, 0, 0), btVector3(0, 0, 0), true);
+      mb->setupRevolute(r, kRollerKg, btVector3(I_roller, I_roller, I_roller), parent_r, id,
+                        Bt(md.w), at, btVector3(0, 0, 0), true);
     }
   }
   mb->finalizeMultiDof();
@@ -392,7 +396,6 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
   auto spring_energy = [&]() {
     double U = 0;
     for (const Module& md : mods) {
-      if (md.side >= 0) U += 0.5 * eng.side_centring_n_m * std::pow(mb->getJointPos(md.side), 2);
       const double qx = mb->getJointPos(md.slide), th = mb->getJointPos(md.bar);
       for (double a : robot.linkage_offsets_mm) {
         const double c = -(qx + 1e-3 * a * std::sin(th));
@@ -477,11 +480,6 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
       }
       mb->addJointTorque(md.slide, Qx);
       mb->addJointTorque(md.bar, Qth);
-      if (md.side >= 0) {
-        const double y = mb->getJointPos(md.side), vy = mb->getJointVel(md.side);
-        mb->addJointTorque(md.side, -eng.side_centring_n_m * y - d_side * vy);
-        damping_w += d_side * vy * vy;
-      }
     }
     // Rolling resistance: at each roller's centre against its motion along the body's axis (a
     // force on the articulated chain; a torque on the light roller's spin would act a step late,
@@ -500,6 +498,16 @@ dynamics::SimResult Simulate(const network::Route& route, const robot::Robot& ro
         }
     }
     world->stepSimulation(dt, 0, dt);
+    if (across) {
+      // An ideal omni roller: its roll across turns the sphere, not its spin axis. A sphere's
+      // contacts do not depend on its orientation about its centre (where the hub's mass is), so
+      // the roll across is set back to zero every step, its rate kept: the spin axis stays the
+      // bar's w_i (else it would turn with the roll, which in a bend runs on for radians).
+      for (const Module& md : mods)
+        for (int a : md.across) mb->setJointPos(a, 0);
+      mb->forwardKinematics(scratch_q, scratch_m);
+      mb->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+    }
     ++step;
     t += dt;
     const Contact c = measure();

@@ -28,12 +28,12 @@ struct EngineOptions {
   double stop_stiffness_factor = 20;   ///< linkage stops: this many times the spring rate
   double linkage_damping_ratio = 0.3;  ///< of a module's critical radial damping
   /// Friction across the tracks as well as along them reaches the body (isotropic Coulomb at the
-  /// rollers, rigid bars: on, the default). Off: each bar slides across its track on its slider,
-  /// held by a weak centring spring, so friction across a track moves only the bar (a diagnostic:
-  /// the bars then wander across, docs/model.md §9).
+  /// rollers, rigid bars: on, the default). Off: each roller also rolls freely across its track
+  /// (an ideal omni roller: a second revolute joint about the bar's axis), so no friction force
+  /// acts across the tracks and the bars stay in their modules' planes, as the reduced model's
+  /// poses assume (docs/model.md §9).
   bool lateral_friction = true;
-  double side_centring_n_m = 1e3;  ///< off: the bar's cross slide's centring spring
-  double constraint_cfm = 1e-8;    ///< the solver's regularisation (see multibody.cpp)
+  double constraint_cfm = 1e-8;  ///< the solver's regularisation (see multibody.cpp)
 };
 
 /// Was pipeclimb built with the engine (the optional component, CMake PIPECLIMB_MULTIBODY)?

@@ -96,7 +96,12 @@ data PaperComparison(study::Study& study) {
       diff += ", reduced " + worst(red.bends[0].mean_u_mm_s.data(), adams[k]);
     }
     if (multibody::Available()) {
-      const dynamics::SimSummary& mb = study.SimulateMultibody(mus[k], so).summary;
+      // Like for like: the engine's rollers roll freely across (no friction across the tracks),
+      // the reduced model's assumption; with it on the engine's robot wedges at mu 0 and 30
+      // (README, "An independent check").
+      multibody::EngineOptions like;
+      like.lateral_friction = false;
+      const dynamics::SimSummary& mb = study.SimulateMultibody(mus[k], so, like).summary;
       if (!mb.bends.empty() && mb.bends[0].covered) {
         ours += " · multibody " + speeds(mb.bends[0].mean_u_mm_s.data());
         diff += ", multibody " + worst(mb.bends[0].mean_u_mm_s.data(), adams[k]);
@@ -111,9 +116,9 @@ data PaperComparison(study::Study& study) {
     add("elbow track speeds A / B / C, μ = " + F(mus[k], 0) + "° (Adams)", speeds(adams[k]), ours,
         diff,
         "Adams: the paper's averages (its own error to Table I is up to 3.8 %, and not mirror "
-        "symmetric); the multibody engine's rigid bars on Coulomb rollers cannot turn into a bend "
-        "without sliding sideways and wedge where the reduced model's poses let the tracks slide "
-        "freely (README, \"An independent check\")");
+        "symmetric); multibody: Bullet, its rollers rolling freely across the tracks as the "
+        "reduced model's poses assume (with Coulomb friction across, the rigid bars scrub "
+        "sideways in a bend and wedge at μ 0 and 30: README, \"An independent check\")");
   }
   data paper;
   paper.set("rows", rows);

@@ -147,7 +147,7 @@ const dynamics::SimResult& Study::SimulateMultibody(double mu_deg, const dynamic
       SimKey(mu_deg, o) + "|" +
       Key({e.step_s, e.contact_stiffness_n_m, e.contact_damping_ratio, e.mesh_tolerance_mm,
            e.stop_stiffness_factor, e.linkage_damping_ratio, e.lateral_friction ? 1.0 : 0.0,
-           e.side_centring_n_m, e.constraint_cfm, static_cast<double>(e.solver_iterations)});
+           e.constraint_cfm, static_cast<double>(e.solver_iterations)});
   auto& slot = multibody_[key];
   if (!slot || (o.record && slot->series.empty())) {
     if (!multibody_bore_ || multibody_bore_->tolerance_mm() != e.mesh_tolerance_mm)

@@ -86,50 +86,31 @@ TEST_CASE("Multibody: a vertical climb does the closed form's work at the 3-OOD'
                 red.summary.energy.output_j - red.summary.energy.slip_j) < 0.005);
 }
 
-TEST_CASE("Multibody: on the paper network at mu 60 the elbow's track speeds are the reduced's",
+TEST_CASE("Multibody: halving the step or doubling the contact stiffness changes the bends < 1 %",
           "[multibody]") {
   if (!multibody::Available()) return NotBuilt();
-  Route route = Paper();
-  SimResult mb = Multibody(route, robot::DefaultRobot(), 60);
-  SimResult red = Reduced(route, robot::DefaultRobot(), 60);
-  REQUIRE(mb.summary.completed);
-  REQUIRE(mb.summary.bends.size() == 2);
-  CHECK(RelDiff(mb.summary.traverse_time_s, red.summary.traverse_time_s) < 0.01);
-  // The elbow (route[1]): the same speeds within 2 %. The return bend's figures are not
-  // converged in the engine's step (docs/model.md §9: the robot is close to wedging there), so
-  // they are reported, not compared.
-  const dynamics::BendStat& e = mb.summary.bends[0];
-  REQUIRE(e.covered);
-  for (int i = 0; i < 3; ++i) {
-    INFO("track " << i << ": multibody " << e.mean_u_mm_s[i] << ", reduced "
-                  << red.summary.bends[0].mean_u_mm_s[i]);
-    CHECK(RelDiff(e.mean_u_mm_s[i], red.summary.bends[0].mean_u_mm_s[i]) < 0.02);
-  }
-  CHECK(std::abs(mb.summary.energy.BalanceError()) < 0.02);
-  CHECK(mb.summary.solver_fallbacks == 0);
-}
-
-TEST_CASE("Multibody: halving the step or doubling the contact stiffness changes the elbow < 1 %",
-          "[multibody]") {
-  if (!multibody::Available()) return NotBuilt();
+  // The figures compared with the reduced model (no friction across the tracks, next tests) at
+  // mu 30, the orientation with three different track speeds.
   Route route = Paper();
   multibody::EngineOptions base;
+  base.lateral_friction = false;
   multibody::EngineOptions half = base, stiff = base;
   half.step_s = 0.5 * base.step_s;
   stiff.contact_stiffness_n_m = 2 * base.contact_stiffness_n_m;
-  SimResult a = Multibody(route, robot::DefaultRobot(), 60, base);
+  SimResult a = Multibody(route, robot::DefaultRobot(), 30, base);
+  REQUIRE(a.summary.completed);
   for (const auto& eng : {half, stiff}) {
-    SimResult b = Multibody(route, robot::DefaultRobot(), 60, eng);
+    SimResult b = Multibody(route, robot::DefaultRobot(), 30, eng);
     REQUIRE(b.summary.completed);
     CHECK(RelDiff(b.summary.traverse_time_s, a.summary.traverse_time_s) < 0.01);
-    // The elbow's track speeds and compressions (the return bend's are not converged, §9).
-    for (int i = 0; i < 3; ++i) {
-      INFO("step " << eng.step_s << " s, stiffness " << eng.contact_stiffness_n_m << ", track "
-                   << i);
-      CHECK(RelDiff(b.summary.bends[0].mean_u_mm_s[i], a.summary.bends[0].mean_u_mm_s[i]) < 0.01);
-      CHECK(RelDiff(b.summary.bends[0].mid_compression_mm[i],
-                    a.summary.bends[0].mid_compression_mm[i]) < 0.01);
-    }
+    for (size_t k = 0; k < 2; ++k)
+      for (int i = 0; i < 3; ++i) {
+        INFO("step " << eng.step_s << " s, stiffness " << eng.contact_stiffness_n_m << ", bend "
+                     << k << ", track " << i);
+        CHECK(RelDiff(b.summary.bends[k].mean_u_mm_s[i], a.summary.bends[k].mean_u_mm_s[i]) < 0.01);
+        CHECK(RelDiff(b.summary.bends[k].mid_compression_mm[i],
+                      a.summary.bends[k].mid_compression_mm[i]) < 0.01);
+      }
   }
 }
 
@@ -146,45 +127,56 @@ TEST_CASE("Multibody: friction across the tracks wedges the robot in the elbow a
   CHECK(on.summary.stalled);
   CHECK(on.summary.stop_s_mm > 450);
   CHECK(on.summary.stop_s_mm < 650);
-  // Let the bars slide across freely and the same robot passes.
-  multibody::EngineOptions off;
-  off.lateral_friction = false;
-  CHECK(Multibody(route, robot::DefaultRobot(), 0, off).summary.completed);
+  // Let the rollers roll freely across (omni rollers) and the same robot passes (next test).
 }
 
-TEST_CASE(
-    "Multibody: with the bars free across, mu 60's compressions are the reduced's in both bends",
-    "[multibody]") {
+TEST_CASE("Multibody: with no friction across the tracks both engines agree at mu 0, 30, 60",
+          "[multibody]") {
   if (!multibody::Available()) return NotBuilt();
-  // The reduced model's poses have no friction across the tracks. With it on, the multibody
-  // robot's mid-elbow compressions at mu 60 are 2.25 / 4.79 mm against the reduced 3.20 / 2.50
-  // (README): take it away (the bars slide across on a weak centring spring) and the two engines
-  // agree within 0.5 mm and 2 % in both bends, so that difference is the friction across.
+  // The reduced model's poses have no force across the tracks. Give the engine's rollers a free
+  // roll across (omni rollers, --mb-lateral-friction off) and it makes the same assumption: then
+  // the two agree in both bends at every orientation the paper uses, within 2 % for the track
+  // speeds and 0.5 mm for the mid-bend compressions (issue 16's limits). With the friction across
+  // on (the default) the robot wedges at mu 0 (test above) and module B's mid-elbow compression
+  // at mu 60 is 2.3 mm off (checked below): the scrub across the tracks is that difference.
   Route route = Paper();
   multibody::EngineOptions off;
   off.lateral_friction = false;
-  SimResult mb = Multibody(route, robot::DefaultRobot(), 60, off);
-  SimResult red = Reduced(route, robot::DefaultRobot(), 60);
-  REQUIRE(mb.summary.completed);
-  REQUIRE(mb.summary.bends.size() == 2);
-  for (size_t b = 0; b < 2; ++b) {
-    REQUIRE(mb.summary.bends[b].covered);
-    for (int i = 0; i < 3; ++i) {
-      INFO("bend " << b << ", track " << i << ": multibody " << mb.summary.bends[b].mean_u_mm_s[i]
-                   << " mm/s, " << mb.summary.bends[b].mid_compression_mm[i] << " mm; reduced "
+  for (double mu : {0.0, 30.0, 60.0}) {
+    SimResult mb = Multibody(route, robot::DefaultRobot(), mu, off);
+    SimResult red = Reduced(route, robot::DefaultRobot(), mu);
+    REQUIRE(mb.summary.completed);
+    REQUIRE(mb.summary.bends.size() == 2);
+    CHECK(RelDiff(mb.summary.traverse_time_s, red.summary.traverse_time_s) < 0.01);
+    CHECK(std::abs(mb.summary.energy.BalanceError()) < 0.02);
+    for (size_t b = 0; b < 2; ++b) {
+      REQUIRE(mb.summary.bends[b].covered);
+      for (int i = 0; i < 3; ++i) {
+        INFO("mu " << mu << ", bend " << b << ", track " << i << ": multibody "
+                   << mb.summary.bends[b].mean_u_mm_s[i] << " mm/s, "
+                   << mb.summary.bends[b].mid_compression_mm[i] << " mm; reduced "
                    << red.summary.bends[b].mean_u_mm_s[i] << " mm/s, "
                    << red.summary.bends[b].mid_compression_mm[i] << " mm");
-      CHECK(RelDiff(mb.summary.bends[b].mean_u_mm_s[i], red.summary.bends[b].mean_u_mm_s[i]) <
-            0.02);
-      CHECK(std::abs(mb.summary.bends[b].mid_compression_mm[i] -
-                     red.summary.bends[b].mid_compression_mm[i]) < 0.5);
+        CHECK(RelDiff(mb.summary.bends[b].mean_u_mm_s[i], red.summary.bends[b].mean_u_mm_s[i]) <
+              0.02);
+        CHECK(std::abs(mb.summary.bends[b].mid_compression_mm[i] -
+                       red.summary.bends[b].mid_compression_mm[i]) < 0.5);
+      }
+    }
+    if (mu == 60.0) {
+      // With the friction across on, the robot passes at mu 60 with the elbow's track speeds
+      // still the reduced model's (within 2 %), but module B's mid-elbow compression differs.
+      SimResult on = Multibody(route, robot::DefaultRobot(), 60);
+      REQUIRE(on.summary.completed);
+      for (int i = 0; i < 3; ++i)
+        CHECK(RelDiff(on.summary.bends[0].mean_u_mm_s[i], red.summary.bends[0].mean_u_mm_s[i]) <
+              0.02);
+      CHECK(std::abs(on.summary.bends[0].mid_compression_mm[1] -
+                     red.summary.bends[0].mid_compression_mm[1]) > 1.0);
+      CHECK(std::abs(on.summary.energy.BalanceError()) < 0.02);
+      CHECK(on.summary.solver_fallbacks == 0);
     }
   }
-  // With the friction across on, the elbow's compressions differ by more than that.
-  SimResult on = Multibody(route, robot::DefaultRobot(), 60);
-  REQUIRE(on.summary.completed);
-  CHECK(std::abs(on.summary.bends[0].mid_compression_mm[1] -
-                 red.summary.bends[0].mid_compression_mm[1]) > 1.0);
 }
 
 TEST_CASE("Multibody: the cascade's stall mass is 2/3 of the 3-OOD's, as in the reduced model",
