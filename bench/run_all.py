@@ -136,6 +136,8 @@ def main():
     paper = "networks/mpc3-paper.json"
     secs, _ = timed([cli, "simulate", paper, "--mu", "60", "--engine", "multibody"], cpus="0")
     row("simulate, multibody", "paper network at μ 60, 56 s of robot time, Bullet, 1 ms steps (`simulate --engine multibody`), one core", secs, 60.0)
+    secs, _ = timed([cli, "simulate", paper, "--mu", "30", "--engine", "multibody", "--mb-lateral-friction", "off"], cpus="0")
+    row("simulate, multibody, no friction across", "paper network at μ 30, omni rollers (`--mb-lateral-friction off`, the like-for-like check), one core", secs, 60.0)
     secs, _ = timed([cli, "check", paper, "--mu", "all"], repeat=3)
     row("check", "paper network, `check networks/mpc3-paper.json --mu all` (120 rolls, located events and extremes, pass band), both cores, best of 3", secs, 0.2)
     with tempfile.TemporaryDirectory() as tmp:
