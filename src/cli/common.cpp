@@ -68,11 +68,34 @@ void AddWallOptions(CLI::App* sub, WallOptions* opt) {
       ->check(Decimal(0.001, 50, End::kClosed, End::kClosed, "mm"));
 }
 
+void NoteInput(const study::Study& study) {
+  const network::Network& net = study.network();
+  if (const auto& imp = study.pcf_import()) {
+    // A PCF is a network of pipes; every command but import analyses one route of it: say which,
+    // how much of the file that is, and how to take another (issue: "85 % of the line was not
+    // looked at" must never be silent).
+    const int off = imp->components - imp->route_components;
+    std::cerr << "pipeclimb: note: " << net.file << ": one route of the PCF analysed: "
+              << (imp->pipeline == "all" ? std::string("every pipeline joined")
+                                         : "pipeline \"" + imp->pipeline + "\"")
+              << ", " << imp->route_components << " of " << imp->components
+              << " components (component lines " << imp->start_line << " to " << imp->end_line
+              << ", " << text::ShownNumber(std::round(study.route().length()) / 1000.0) << " m)";
+    if (off > 0)
+      std::cerr << "; " << off << " component" << (off == 1 ? " is" : "s are") << " not on it";
+    std::cerr << ". All " << imp->routes.size() << " routes: pipeclimb import " << net.file
+              << " --list; analyse another: pipeclimb import " << net.file
+              << " --start LINE [--branch LINE[:PORT]] -o route.json\n";
+  }
+  for (const auto& w : net.warnings) std::cerr << "pipeclimb: warning: " << w.ToString() << "\n";
+}
+
 std::vector<std::unique_ptr<study::Study>> LoadStudies(const std::vector<std::string>& paths,
                                                        const robot::Robot& robot,
                                                        const study::Options& options) {
   std::vector<std::unique_ptr<study::Study>> out;
   for (const auto& p : paths) out.push_back(std::make_unique<study::Study>(p, robot, options));
+  for (const auto& s : out) NoteInput(*s);
   return out;
 }
 

@@ -38,7 +38,12 @@ struct WallOptions {
 };
 void AddWallOptions(CLI::App* sub, WallOptions* opt);
 
-/// A study of each network file (all loaded and validated before any work), with the robot.
+/// On stderr, before any result: for a PCF input which route of how many components is analysed
+/// and how to choose another; then the input's warnings (each with its file and line).
+void NoteInput(const study::Study& study);
+
+/// A study of each network file (all loaded and validated before any work), with the robot; each
+/// one's NoteInput printed.
 std::vector<std::unique_ptr<study::Study>> LoadStudies(const std::vector<std::string>& paths,
                                                        const robot::Robot& robot,
                                                        const study::Options& options = {});

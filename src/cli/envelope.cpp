@@ -28,6 +28,7 @@ int RunEnvelope(const EnvelopeOptions& opt) {
   const std::vector<double> mus = ParseMuOption(opt.mu, opt.sweep_deg);
   const robot::Robot robot = LoadRobotOption(opt.robot);
   study::Study study(opt.network, robot, opt.wall.ToStudy());
+  NoteInput(study);
   CheckPoseWork(study, mus.size(), opt.step_mm);
   const network::Route& route = study.route();
   const std::vector<double> display = mechanics::Stations(route, robot, opt.step_mm);

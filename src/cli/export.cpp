@@ -29,6 +29,7 @@ int RunExport(const ExportOptions& opt) {
   study::Options so;
   so.tolerance_mm = opt.tolerance_mm;
   study::Study study(opt.network, robot::DefaultRobot(), so);
+  NoteInput(study);
   if (!opt.centerline.empty())
     CheckLimit(records::CenterlineSamples(study.route(), opt.step_mm),
                limits::kMaxCenterlineSamples, "--step-mm", "centreline samples",

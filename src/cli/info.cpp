@@ -26,9 +26,6 @@ int RunInfo(const InfoOptions& opt) {
       records::WriteInfoText(std::cout, studies[i]->route());
     }
   }
-  for (const auto& s : studies)
-    for (const auto& w : s->network().warnings)
-      std::cerr << "pipeclimb: warning: " << w.ToString() << "\n";
   return kOk;
 }
 

@@ -74,6 +74,7 @@ int RunRender(const RenderCmdOptions& opt) {
   const files::OutputDir out(opt.out, "--out", {opt.network, opt.robot});
   const robot::Robot robot = LoadRobotOption(opt.robot);
   study::Study study(opt.network, robot, opt.wall.ToStudy());
+  NoteInput(study);
   study.timeline();  // the route fits the robot
   auto t0 = std::chrono::steady_clock::now();
   const render::Scene scene = render::GatherScene(study, ro);  // the study computes, render draws

@@ -62,6 +62,7 @@ int RunSimulate(const SimulateOptions& opt) {
   const robot::Robot robot = LoadRobotOption(opt.robot);
   CheckOutputFiles({{"--csv", opt.csv}}, {opt.network, opt.robot});
   study::Study study(opt.network, robot, opt.wall.ToStudy());
+  NoteInput(study);
   {
     const kinematics::Timeline& tl = study.timeline();  // the route fits the robot
     const double limit_s =
