@@ -369,6 +369,17 @@ for cmd in info paths check envelope; do
   [ "$cmd" = info ] && run info "$PCF"
   if [ "$RC" -ne 0 ]; then fail "pcf_direct_$cmd" "$(rc_why 0); stderr: $(short "$(stderr_flat)")"; else ok "pcf_direct_$cmd"; fi
 done
+# A command on a PCF says first which route of how many components it analyses, and prints the
+# import's warnings (the off-route components among them); a JSON network gets no such note.
+run paths tests/pcf/tee-reducer.pcf --mu 0
+if [ "$RC" -ne 0 ]; then fail pcf_route_note "$(rc_why 0)"
+elif ! head -n 1 "$ERR" | grep -q 'note: tests/pcf/tee-reducer.pcf: one route of the PCF analysed: pipeline "TEE-REDUCER-1", 11 of 13 components (component lines 14 to 60, 6.167 m); 2 components are not on it'; then
+  fail pcf_route_note "first stderr line: $(short "$(head -n 1 "$ERR")")"
+elif ! stderr_matches 'warning: tests/pcf/tee-reducer.pcf:6:1: PIPE: 2 component\(s\) off the route'; then
+  fail pcf_route_note "no off-route warning: $(short "$(stderr_flat)")"
+else ok pcf_route_note; fi
+run check networks/mpc3-paper.json --mu 0
+if stderr_matches 'one route of the PCF'; then fail json_no_route_note "$(short "$(stderr_flat)")"; else ok json_no_route_note; fi
 run import "$PCF" -o "$TMP/no-such-dir/net.json"
 expect_err import_unwritable_output 3 'no-such-dir/net\.json'
 run import tests/pcf/latin1-two-pipelines.pcf --pipeline LINE-C
