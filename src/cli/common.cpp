@@ -83,9 +83,9 @@ void NoteInput(const study::Study& study) {
               << ", " << text::ShownNumber(std::round(study.route().length()) / 1000.0) << " m)";
     if (off > 0)
       std::cerr << "; " << off << " component" << (off == 1 ? " is" : "s are") << " not on it";
-    std::cerr << ". The routes from its open ends (" << imp->routes.size()
-              << "): pipeclimb import " << net.file << " --list; analyse another: pipeclimb import "
-              << net.file << " --start LINE [--branch LINE[:PORT]] -o route.json\n";
+    std::cerr << ". The routes from its open ends (" << imp->routes.size() << "): pipeclimb import "
+              << net.file << " --list; analyse another: pipeclimb import " << net.file
+              << " --start LINE [--branch LINE[:PORT]] -o route.json\n";
   }
   for (const auto& w : net.warnings) std::cerr << "pipeclimb: warning: " << w.ToString() << "\n";
 }
