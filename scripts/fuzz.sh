@@ -18,7 +18,7 @@ for p in clang libclang-rt-14-dev; do
   fi
 done
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DPIPECLIMB_FUZZ=ON >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DPIPECLIMB_FUZZ=ON >/dev/null
 cmake --build "$build" -j2
 mkdir -p "$build/crashes"
 status=0

@@ -1,6 +1,9 @@
 find_package(Catch2 2 REQUIRED)
+# Catch2's main, compiled once for both test executables (it is the slowest file to compile).
+add_library(pc_catch_main OBJECT main.cpp)
+target_link_libraries(pc_catch_main PRIVATE Catch2::Catch2)
 add_executable(pipeclimb_tests
-  main.cpp
+  $<TARGET_OBJECTS:pc_catch_main>
   core/json_write_test.cpp
   standards/standards_test.cpp
   network/network_test.cpp
@@ -22,11 +25,15 @@ catch_discover_tests(pipeclimb_tests)
 add_subdirectory(cli)
 add_subdirectory(report)
 add_test(NAME layer_order COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
-# The multibody engine's tests: a paper traverse each, so label "heavy" (not under ASan).
-add_executable(pipeclimb_multibody_tests main.cpp multibody/multibody_test.cpp)
+# The multibody engine's tests: a paper traverse each, so label "heavy": not run under the
+# sanitizers, so not built there either.
+if(NOT PIPECLIMB_SANITIZE)
+add_executable(pipeclimb_multibody_tests $<TARGET_OBJECTS:pc_catch_main>
+  multibody/multibody_test.cpp)
 target_link_libraries(pipeclimb_multibody_tests PRIVATE pc_multibody pc_dynamics pc_mechanics
   pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
 target_include_directories(pipeclimb_multibody_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_multibody_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(pipeclimb_multibody_tests PROPERTIES LABELS heavy)
+endif()
