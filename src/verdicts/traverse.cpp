@@ -8,9 +8,13 @@
 #include "core/format.h"
 #include "core/ids.h"
 #include "kinematics/paths.h"
+#include "verdicts/sections.h"
 
 namespace pipeclimb::verdicts {
 
+using detail::GeometryKey;
+using detail::kSameStateMm;
+using detail::SectionKey;
 using mechanics::BodyDof;
 using mechanics::PoseSolver;
 using mechanics::PoseState;
@@ -125,68 +129,6 @@ BodyDof Between(const Sample& l, const Sample& r, double s) {
   if (l.pose.balanced) return l.pose.dof;
   if (r.pose.balanced) return r.pose.dof;
   return {};
-}
-
-// What a stretch of route between two constant stretches looks like to the robot, in the route
-// frame at its start: every segment any probe can reach (kind, extent, bore, bend, directions),
-// gravity, the stations where events fall, where the traverse ends. Two stretches with equal
-// descriptions (to rounding) and equal arrival states give the same traverse.
-constexpr double kSameStateMm = 1e-4;  // two poses closer than this are one state (below)
-struct SectionKey {
-  std::vector<double> v;
-  bool valid = false;
-  bool Matches(const SectionKey& o, size_t geometry) const {
-    if (!valid || !o.valid || v.size() != o.v.size()) return false;
-    for (size_t i = 0; i < v.size(); ++i) {
-      // Geometry to rounding; the arrival pose (the rest: offsets, and tilts times a 100 mm
-      // lever) to 1e-4 mm: where nothing resists a direction, poses solved from different
-      // guesses differ by up to ~2e-5 mm along it (the least-tilted member is taken to 1e-6 per
-      // pass); a hundredth of the records' last digit.
-      const double tol = i < geometry ? 1e-9 * (1 + std::abs(v[i])) : kSameStateMm;
-      if (!(std::abs(v[i] - o.v[i]) <= tol)) return false;
-    }
-    return true;
-  }
-};
-
-SectionKey GeometryKey(const network::Route& route, double s0, double s1, double x_lo, double x_hi,
-                       const std::vector<double>& ev, size_t k0, size_t k1, double end_s) {
-  SectionKey key;
-  const network::Frame F = route.At(s0).f;
-  auto local = [&](const Vec3& w) {
-    key.v.push_back(F.t.dot(w));
-    key.v.push_back(F.e1.dot(w));
-    key.v.push_back(F.e2.dot(w));
-  };
-  local(Vec3::UnitZ());
-  const double lo = std::max(0.0, s0 + x_lo - 1), hi = std::min(route.length(), s1 + x_hi + 1);
-  key.v.push_back(s1 - s0);
-  key.v.push_back(end_s - s0 < hi - s0 ? end_s - s0 : -1);
-  key.v.push_back(lo - s0);
-  key.v.push_back(hi - s0);
-  for (size_t j = k0; j <= k1; ++j) key.v.push_back(ev[j] - s0);
-  const auto& fits = route.network().fittings;
-  for (int i = route.SegmentAt(lo); i < static_cast<int>(route.segments().size()); ++i) {
-    const Segment& sg = route.segments()[i];
-    if (sg.s0 > hi) break;
-    const FittingType t = fits[sg.fitting].type();
-    if (t != FittingType::kPipe && t != FittingType::kElbow && t != FittingType::kBend)
-      return key;  // only pipes and bends are compared
-    const bool arc = sg.kind == Segment::Kind::kArc;
-    key.v.push_back(arc ? 1 : 0);
-    // A straight's extent within the reach; a bend whole.
-    key.v.push_back((arc ? sg.s0 : std::max(sg.s0, lo)) - s0);
-    key.v.push_back((arc ? sg.s0 + sg.length : std::min(sg.s0 + sg.length, hi)) - s0);
-    key.v.push_back(sg.r0);
-    key.v.push_back(sg.r1);
-    key.v.push_back(arc ? sg.radius : 0);
-    key.v.push_back(arc ? sg.angle_rad : 0);
-    local(sg.f0.t);
-    local(sg.f0.e1);
-    if (arc) local(sg.normal0);
-  }
-  key.valid = true;
-  return key;
 }
 
 }  // namespace
@@ -628,102 +570,6 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     T.reach_s = b;
   }
   return T;
-}
-
-std::optional<double> MirrorSum(const network::Route& route, const robot::Robot& robot,
-                                const mechanics::WallModel& wall) {
-  // The wall on the mesh is not exactly symmetric (its triangles), nor a chassis whose corners
-  // do not repeat every 120°.
-  if (wall.UsesMesh() || robot.chassis_sides % 3 != 0) return std::nullopt;
-  // Directions that must lie in the mirror plane.
-  std::vector<Vec3> in_plane = {Vec3::UnitZ()};
-  for (const Segment& sg : route.segments()) {
-    in_plane.push_back(sg.f0.t);
-    if (sg.kind == Segment::Kind::kArc) in_plane.push_back(sg.normal0);
-    if (sg.kind == Segment::Kind::kLine) in_plane.push_back(sg.dir);  // an eccentric reducer's
-  }
-  for (const auto& f : route.network().fittings)
-    if (f.get<network::Tee>()) {
-      if (f.IntoBranch()) return std::nullopt;
-      in_plane.push_back(route.fittings()[f.index].branch_dir);
-    }
-  Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
-  for (const Vec3& v : in_plane) S += v * v.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S);
-  const double tol = 1e-18 * static_cast<double>(in_plane.size());
-  if (eig.eigenvalues()[0] > tol) return std::nullopt;  // no plane holds them all
-  const network::Frame& f0 = route.segments().front().f0;
-  Vec3 n = eig.eigenvectors().col(0);
-  if (eig.eigenvalues()[1] <= tol) {  // one line (a vertical straight): the plane through e1
-    n = f0.e2;
-  }
-  // The plane's normal in the route frame: its angle must be the same all along the route.
-  const double n1 = n.dot(f0.e1), n2 = n.dot(f0.e2);
-  for (const Segment& sg : route.segments())
-    if (std::abs(n.dot(sg.f0.e1) - n1) > 1e-9 || std::abs(n.dot(sg.f0.e2) - n2) > 1e-9)
-      return std::nullopt;
-  // The plane holds t and p = n x t; p's angle from e1 is beta.
-  const double beta = units::Deg(std::atan2(n1, -n2));  // p = (-n2, n1) in (e1, e2)
-  double sum = std::fmod(2 * beta, 360.0);
-  if (sum < 0) sum += 360;
-  if (sum > 360 - 1e-9) sum = 0;
-  return sum;
-}
-
-double MirrorRoll(double mirror_sum_deg, double mu_deg) {
-  double m = std::fmod(mirror_sum_deg - mu_deg, 120.0);
-  if (m < 0) m += 120;
-  if (m > 120 - 1e-9) m = 0;
-  return m;
-}
-
-Traversal MirroredTraversal(const Traversal& t, double mirror_sum_deg,
-                            const mechanics::PoseSolver& solver) {
-  const network::Route& route = solver.route();
-  const robot::Robot& robot = solver.robot();
-  const double mu = MirrorRoll(mirror_sum_deg, t.mu_deg);
-  // Reflection in the plane through t at angle beta from e1: a direction across the pipe at angle
-  // theta goes to 2 beta - theta.
-  const double two_beta = units::Rad(mirror_sum_deg);
-  const double c2 = std::cos(two_beta), s2 = std::sin(two_beta);
-  auto reflect = [&](double& x, double& y) {
-    const double rx = c2 * x + s2 * y, ry = s2 * x - c2 * y;
-    x = rx;
-    y = ry;
-  };
-  // Module i (at mu + 120 i) goes to 2 beta - mu - 120 i = mu' + 120 j.
-  const int m = static_cast<int>(std::lround((mu - (mirror_sum_deg - t.mu_deg)) / 120.0));
-  auto module = [&](int i) { return i < 0 ? i : ((-i - m) % 3 + 3) % 3; };
-  const double branch_s = BranchStop(route, robot);
-  auto pose = [&](const PoseState& p) {
-    BodyDof d = p.dof;
-    reflect(d.delta_e1, d.delta_e2);
-    reflect(d.tilt_e1, d.tilt_e2);
-    PoseState q = solver.At(p.s, mu, d);
-    q.balanced = p.balanced;  // a reflected equilibrium is one (its residuals: recomputed)
-    return q;
-  };
-  Traversal r;
-  r.mu_deg = mu;
-  r.start_s = t.start_s;
-  r.end_s = t.end_s;
-  r.complete = t.complete;
-  r.reach_s = t.reach_s;
-  for (int c = 0; c < kCheckCount; ++c) {
-    r.worst[c].margin = t.worst[c].margin;
-    if (!t.worst[c].pose) continue;
-    r.worst[c].pose = pose(*t.worst[c].pose);
-    r.worst[c].margins = Margins(route, robot, *r.worst[c].pose, branch_s);
-    ++r.poses;
-  }
-  if (t.failure_pose) {
-    r.failure_pose = pose(*t.failure_pose);
-    r.failure_margins = Margins(route, robot, *r.failure_pose, branch_s);
-    r.failure = t.failure;
-    ++r.poses;
-  }
-  for (const ContactEvent& e : t.events) r.events.push_back({e.s_mm, module(e.module), e.what});
-  return r;
 }
 
 std::vector<double> ReachedStations(const Traversal& t, const std::vector<double>& display) {
