@@ -35,5 +35,5 @@ target_link_libraries(pipeclimb_multibody_tests PRIVATE pc_multibody pc_dynamics
 target_include_directories(pipeclimb_multibody_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_multibody_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-catch_discover_tests(pipeclimb_multibody_tests PROPERTIES LABELS heavy)
+catch_discover_tests(pipeclimb_multibody_tests PROPERTIES LABELS heavy COST 80)
 endif()

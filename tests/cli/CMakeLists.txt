@@ -5,13 +5,17 @@ add_test(NAME cli_bad_inputs
 # Hostile-user cases: --out rule, error rows, signals, option values, input limits, failed writes.
 add_test(NAME cli_hardening
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hardening_tests.sh $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+# The longest tests start first under ctest -j (a fresh build has no timings of its own yet, and
+# would start them last, in order: the run then waits on one of them alone at its end).
+set_tests_properties(cli_hardening PROPERTIES COST 300)
+set_tests_properties(cli_bad_inputs PROPERTIES COST 200)
 # The verdicts do not depend on the search spacing: check --json at --step-mm 1, 2, 5 and 10 on
 # every shipped network (issue 15), and on the real plant PCFs when ../shared/data/pcf is there
 # (skipped, exit 77, when it is not).
 add_test(NAME step_independence
   COMMAND bash -c "exec python3 ${CMAKE_CURRENT_SOURCE_DIR}/step_independence.py $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR}/networks/*.json --mu all"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(step_independence PROPERTIES LABELS heavy TIMEOUT 1800)
+set_tests_properties(step_independence PROPERTIES LABELS heavy TIMEOUT 1800 COST 60)
 # Between the integer rolls: at mu 30.6 and 30.8 on the tee network a roller's ray grazes the
 # branch opening's edge and Newton fails at single points of a continuous equilibrium; stepping
 # over them (docs/model.md §7) keeps every spacing on the same path to the same tilt failure. At

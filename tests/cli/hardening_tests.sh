@@ -10,6 +10,9 @@ source "$(dirname -- "${BASH_SOURCE[0]}")/lib.sh" "$@"
 
 NET=networks/mpc3-paper.json
 ABSNET="$SRC/$NET"
+# Reports that test the file system, not the paper section: a network the robot cannot enter, whose
+# report is quick (the paper network's runs its multibody comparison, minutes under ASan).
+REPNET="$SRC/networks/too-big-nps12.json"
 # A signature of everything under a folder (names, types, sizes, contents), to compare before/after.
 tree_sig() { (cd "$1" && find . -printf '%p %y %s\n' | sort && find . -type f -print0 | sort -z | xargs -0 -r md5sum) 2>/dev/null | md5sum; }
 # run_in DIR ARGS...: like run, but in DIR instead of SRC.
@@ -83,7 +86,7 @@ same_tree out_own_folder_with_foreign_file_untouched "$d" "$sig"
 
 # Trailing slashes work and leave no temporaries.
 d=$(fresh_dir out-slash)
-run report "$ABSNET" --out "$d/out/rep/" --frames 2
+run report "$REPNET" --out "$d/out/rep/" --frames 2
 if [ "$RC" -le 1 ] && [ -f "$d/out/rep/index.html" ]; then ok out_trailing_slash; else fail out_trailing_slash "$(rc_why 0); $(stderr_flat | cut -c1-200)"; fi
 no_temps out_trailing_slash_no_temps "$d"
 
@@ -97,22 +100,22 @@ json.dump({"format": "pipeclimb-network/1", "pipe": {"nps": "10", "schedule": "4
            "start": {"point_mm": [0, 0, 0], "direction": "+z"},
            "route": [{"type": "pipe", "length_mm": 150}]}, open(sys.argv[1], "w"))
 PY
-run -t 400 report "$d/short.json" "$ABSNET" --out "$d/rep" --frames 2
-if [ "$RC" -eq 2 ] && grep -q 'too short for the robot' "$d/rep/short/index.html" && [ -f "$d/rep/mpc3-paper/index.html" ] && grep -q INVALID "$d/rep/index.html"; then
+run -t 400 report "$d/short.json" "$REPNET" --out "$d/rep" --frames 2
+if [ "$RC" -eq 2 ] && grep -q 'too short for the robot' "$d/rep/short/index.html" && [ -f "$d/rep/too-big-nps12/index.html" ] && grep -q INVALID "$d/rep/index.html"; then
   ok report_short_route_error_row
 else fail report_short_route_error_row "$(rc_why 2); $(stderr_flat | cut -c1-300)"; fi
 printf '{"format": "pipeclimb-robot/1", "geometry": {"robot_length_mm": 5000}}\n' >"$d/long.json"
 run report "$ABSNET" --robot "$d/long.json" --out "$d/rep2" --frames 2
 if [ "$RC" -eq 2 ] && grep -q 'too short for the robot (5000 mm long)' "$d/rep2/mpc3-paper/index.html"; then ok report_long_robot_error_row
 else fail report_long_robot_error_row "$(rc_why 2)"; fi
-run report "$ABSNET" /dev/zero --out "$d/rep3" --frames 2
+run report "$REPNET" /dev/zero --out "$d/rep3" --frames 2
 if [ "$RC" -eq 2 ] && grep -q 'not a regular file' "$d/rep3/index.html"; then ok report_device_error_row; else fail report_device_error_row "$(rc_why 2)"; fi
 no_temps report_rows_no_temps "$d"
 
 # A full disk: exit 3, the temporary folder removed (needs root to mount a small tmpfs).
 d=$(fresh_dir full)
 if mount -t tmpfs -o size=2m tmpfs "$d" 2>/dev/null; then
-  run report "$ABSNET" --out "$d/rep" --frames 2
+  run report "$REPNET" --out "$d/rep" --frames 2
   expect_err report_full_disk 3 'cannot write .*No space left on device' 0
   left=$(ls -A "$d")
   if [ -z "$left" ]; then ok report_full_disk_leaves_nothing; else fail report_full_disk_leaves_nothing "left: $left"; fi
@@ -302,7 +305,7 @@ expect_err check_route_leaves_the_box 2 'coordinate_beyond_limit\.json:[0-9]+:[0
 
 # A file name that is not UTF-8: JSON escapes it (U+FFFD), the report runs.
 name=$(printf 'caf\xe9.json')
-cp "$ABSNET" "$d/$name"
+cp "$REPNET" "$d/$name"
 for cmd in "info" "paths --mu 0" "check --mu 0" "envelope --mu 0" "simulate --mu 0"; do
   run $cmd "$d/$name" --json
   if [ "$RC" -le 1 ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "caf\ufffd.json" in json.dumps(d, ensure_ascii=False)' "$OUT" 2>/dev/null; then ok "non_utf8_name_${cmd%% *}"
