@@ -212,14 +212,9 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     double drolling = 0;
     Station st;
   };
-  // The station at the last body position asked for: the Newton's finite-difference columns in
-  // v and in the output coordinates keep the position, so they reuse it.
-  double station_s = std::numeric_limits<double>::quiet_NaN();
-  Station station;
   auto eval = [&](const VecN& x) {
     Eval e;
-    if (!(x[0] == station_s)) station = table.At(1e3 * x[0]), station_s = x[0];
-    e.st = station;
+    e.st = table.At(1e3 * x[0]);
     const double v = x[1];
     e.omega = omega_of(x, e.st);
     double sum_n = 0, push = 0;
@@ -304,8 +299,6 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     res.series.push_back(smp);
   };
   record(cur, 0, x[1]);
-  VecN scale(nx);
-  scale << 1e-3, 1e-3, VecN::Constant(nq, 1e-2);
   // d f / d y at y (ey = eval(y)): the column in s by a forward difference (the station moves:
   // poses, weights, climb), the columns in v and in the output coordinates in closed form with
   // the station fixed. Newton stops on the residual, never on the Jacobian, so a Jacobian error
@@ -317,9 +310,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     const double d = 1e-8 * std::max(1.0, std::abs(y[0]));
     yp[0] += d;
     A.col(0) = (eval(yp).f - ey.f) / d;
-    // Outputs' speeds per free coordinate (none for the scheduled drive: set by the station).
-    Mat3N D = Fr;
-    if (opt.layout == Layout::kScheduled) D.setZero();
+    // (The scheduled drive has no free coordinates: its outputs' speeds are the station's.)
     const Eigen::Vector3d w(ey.st.w[0], ey.st.w[1], ey.st.w[2]);
     const Eigen::Vector3d gw = ey.dforce.cwiseProduct(w);
     VecN dv = VecN::Zero(nx);
@@ -328,7 +319,7 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
     if (nq > 0) dv.tail(nq) = Mq_inv * (rho * (Fr.transpose() * gw));
     A.col(1) = dv;
     for (int j = 0; j < nq; ++j) {
-      const Eigen::Vector3d dslip = rho * D.col(j);
+      const Eigen::Vector3d dslip = rho * Fr.col(j);
       VecN dz = VecN::Zero(nx);
       dz[1] = gw.dot(dslip) / m;
       VecN dQ = -rho * (Fr.transpose() * ey.dforce.cwiseProduct(dslip));
@@ -344,12 +335,12 @@ SimResult Simulate(const network::Route& route, const robot::Robot& robot,
   // s made the full Newton step overshoot and the line search crawl). A backtracking line search
   // on the scaled residual (the traction law saturates). False when it does not converge.
   const int nu = nx - 1;
+  VecN scale(nu);  // of the residual's rows: v (m/s), the outputs (rad/s)
+  scale << 1e-3, VecN::Constant(nq, 1e-2);
   auto residual = [&](double h, const VecN& y, const Eval& ey) {
     return VecN(y.tail(nu) - x.tail(nu) - h * ey.f.tail(nu));
   };
-  auto merit = [&](const VecN& G) {
-    return (G.array() / scale.tail(nu).array()).matrix().squaredNorm();
-  };
+  auto merit = [&](const VecN& G) { return (G.array() / scale.array()).matrix().squaredNorm(); };
   auto solve = [&](double h, VecN& y, Eval& ey) {
     auto at = [&](const VecN& u) {  // the state for u, s from the first row
       VecN yy(nx);
