@@ -8,10 +8,11 @@ set -euo pipefail
 here=$(cd -- "$(dirname -- "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-"$here/build-asan"}
 # Line tables only (-g1): the reports keep file:line, and the build takes about half as long as
-# with full debug information (measured: cli/check.cpp 64 s -> 37 s under ASan); -O2 as
-# RelWithDebInfo has it.
+# with full debug information (measured: cli/check.cpp 64 s -> 37 s under ASan). -O1, as the
+# AddressSanitizer documentation recommends: against -O2 it compiles in 60-80 % of the time
+# (measured: mechanics/suspension.cpp 52 -> 41 s, cli/check.cpp 26 -> 16 s).
 cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPIPECLIMB_SANITIZE=ON \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DPIPECLIMB_BUILD_BENCH=OFF >/dev/null
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DPIPECLIMB_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j2
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export LSAN_OPTIONS=suppressions=$here/tests/sanitizer/lsan.supp:print_suppressions=0

@@ -2,6 +2,12 @@ find_package(Catch2 2 REQUIRED)
 # Catch2's main, compiled once for both test executables (it is the slowest file to compile).
 add_library(pc_catch_main OBJECT main.cpp)
 target_link_libraries(pc_catch_main PRIVATE Catch2::Catch2)
+# It is Catch2's runner, not our code: unoptimised and uninstrumented it compiles in a fifth of the
+# time (measured under ASan: 98 s -> 19 s), and the tests' own files keep their flags.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-g0")
+if(PIPECLIMB_SANITIZE)
+  set_property(SOURCE main.cpp APPEND PROPERTY COMPILE_OPTIONS "-fno-sanitize=all")
+endif()
 add_executable(pipeclimb_tests
   $<TARGET_OBJECTS:pc_catch_main>
   core/json_write_test.cpp
