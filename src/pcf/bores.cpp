@@ -80,8 +80,8 @@ BorePipe Bores::For(const Component& c, const Port& port) {
   if (nps.empty()) {
     if (!warned_.count(key)) {
       warned_.insert(key);
-      warnings_->push_back({file_,
-                            {port.line, 1},
+      warnings_->push_back({FileOf(port.line),
+                            {LocalLine(port.line), 1},
                             c.keyword,
                             "bore " + size +
                                 " is no DN, NPS or B36.10M outside diameter; read as "
@@ -95,7 +95,8 @@ BorePipe Bores::For(const Component& c, const Port& port) {
   }
   if (!how.empty() && !warned_.count(key)) {
     warned_.insert(key);
-    warnings_->push_back({file_, {port.line, 1}, c.keyword, "bore " + size + " " + how});
+    warnings_->push_back(
+        {FileOf(port.line), {LocalLine(port.line), 1}, c.keyword, "bore " + size + " " + how});
   }
   std::string sched = schedule_;
   standards::PipeSize row;
@@ -107,8 +108,8 @@ BorePipe Bores::For(const Component& c, const Port& port) {
     row = standards::LookupPipe(nps, sched);
     if (!warned_.count("sched" + nps)) {
       warned_.insert("sched" + nps);
-      warnings_->push_back({file_,
-                            {port.line, 1},
+      warnings_->push_back({FileOf(port.line),
+                            {LocalLine(port.line), 1},
                             c.keyword,
                             "ASME B36.10M has no Sch " + schedule_ + " for NPS " + nps +
                                 " (the file gives no wall); used STD"});

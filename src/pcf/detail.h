@@ -3,6 +3,7 @@
 // components and chooses the route, emit.cpp turns the route into fittings, import.cpp runs them.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -118,8 +119,12 @@ class Bores {
   /// The pipe for a port of component c.
   BorePipe For(const Component& c, const Port& port);
   double BoreMm(double bore) const { return inch_ ? bore * 25.4 : bore; }
+  /// Where a line of the merged records is (a plant of several files): its file and line there.
+  std::function<std::pair<std::string, int>(int)> locate;
 
  private:
+  std::string FileOf(int line) const { return locate ? locate(line).first : file_; }
+  int LocalLine(int line) const { return locate ? locate(line).second : line; }
   std::pair<std::string, std::string> Nps(double bore) const;
   std::string file_;
   bool inch_;
@@ -148,9 +153,18 @@ struct Step {
   int out = -1;  // port index left through (-1: the route ends in this component)
 };
 
-/// What the stages share: the parsed file, the chosen pipeline, the graph and its open ends.
-struct Context {
+/// One input file of a plant: its records' lines are numbered from `first_line` on in the
+/// merged records (a file's line L is line first_line - 1 + L there).
+struct SourceFile {
   std::string file;
+  int first_line = 1;
+  int lines = 0;
+};
+
+/// What the stages share: the parsed file(s), the chosen pipeline, the graph and its open ends.
+struct Context {
+  std::string file;                 ///< the first file (the plant's name in messages)
+  std::vector<SourceFile> sources;  ///< every file, in order (one for a single file)
   Options opt;
   Parsed parsed;
   std::vector<Warning> warnings;
@@ -163,8 +177,15 @@ struct Context {
 
   Component& C(int i) { return parsed.comps[i]; }
   const Component& C(int i) const { return parsed.comps[i]; }
-  /// A line of the file as a location: its first token's column.
+  /// A line of the merged records as a location in its own file: its first token's column.
   SourceLoc At(int line) const;
+  /// The file a line of the merged records is in.
+  const std::string& FileOf(int line) const;
+  /// The line's number in its file, for messages ("123", or "45 of b.pcf" in another file than
+  /// the first).
+  std::string LineName(int line) const;
+  /// The line's number in its own file.
+  int LocalLine(int line) const;
   bool Closed(int ci) const;
   /// Two ports at one joint connect when their bores match or one of them is a reducer's.
   bool Connectable(int ca, int pa, int cb, int pb) const;

@@ -63,7 +63,7 @@ class Emitter {
   }
 
   std::string Src(const Component& c) const {
-    return "PCF line " + std::to_string(c.line) + ": " + c.keyword;
+    return "PCF line " + ctx_.LineName(c.line) + ": " + c.keyword;
   }
 
   void StartPending(const BorePipe& pipe) {
@@ -95,7 +95,7 @@ class Emitter {
       p_ -= t * d_;
     }
     if (delta - t > 0.01)
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                why + "; " + Num(delta - t, 2) +
                                    " mm more than the straight before it, so "
                                    "the route runs that much beyond the file's points"});
@@ -126,13 +126,13 @@ class Emitter {
       if (start < cursor) start = cursor;
       if (start + 2 * c > pend_len_) start = pend_len_ - 2 * c;
       if (start < cursor - 1e-9) {
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(o.line), "OLET",
+        ctx_.warnings.push_back({ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
                                  "no room for its opening on the straight (" + Num(pend_len_, 1) +
                                      " mm, next to another opening or a fitting); not modelled"});
         continue;
       }
       if (std::abs(start + c - o.pos) > 0.5)
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(o.line), "OLET",
+        ctx_.warnings.push_back({ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
                                  "its opening is moved " + Num(start + c - o.pos, 1) +
                                      " mm along the pipe to fit on the straight"});
       pipe_piece(start - cursor);
@@ -143,7 +143,7 @@ class Emitter {
       t.outlet_mm =
           Opt(Round6(std::max(o.outlet, pend_pipe_.bore_r() + 1e-3)), o.line, "outlet_mm");
       AddFitting(t, pend_pipe_, o.line,
-                 "PCF line " + std::to_string(o.line) + ": OLET (branch opening)");
+                 "PCF line " + ctx_.LineName(o.line) + ": OLET (branch opening)");
       cursor = start + 2 * c;
     }
     pipe_piece(pend_len_ - cursor);
@@ -181,7 +181,7 @@ class Emitter {
       if (host < 0) {
         if (o.end_count == 0)
           ctx_.warnings.push_back(
-              {ctx_.file, ctx_.At(o.line), "OLET",
+              {ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
                "its CENTRE-POINT is on no straight of the route; its branch opening is "
                "off the route"});
         continue;
@@ -224,7 +224,7 @@ class Emitter {
           break;
         case Role::kReducer:
           if (std::abs(pin.id_mm - pout.id_mm) <= 1e-6) {
-            ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+            ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                      "both ends have the same bore; read as a straight"});
             EmitStraight(c, pin, target, si);
           } else {
@@ -257,7 +257,7 @@ class Emitter {
       const double R = 6 * pipe.bore_r();
       const double T = R * std::tan(0.5 * kink);
       const Vec3 u = v.normalized();
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "the line kinks " + Num(units::Deg(kink), 2) +
                                    "° where it starts, without a "
                                    "fitting; modelled as a bend of R = " +
@@ -280,14 +280,14 @@ class Emitter {
     double L = v.dot(d_);
     double lateral = (v - L * d_).norm();
     if (lateral > std::max(ctx_.opt.tolerance_mm, 0.5) && c.keyword != "WELD")
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "ends " + Num(lateral, 2) +
                                    " mm off the route's axis (the file's line "
                                    "turns " +
                                    Num(units::Deg(std::atan2(lateral, std::max(L, 1e-9))), 2) +
                                    "° here without a bend); the route goes straight on"});
     if (L < -ctx_.opt.tolerance_mm)
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "lies " + Num(-L, 2) +
                                    " mm behind the route's end (the fitting before it "
                                    "needed more room); skipped"});
@@ -300,14 +300,14 @@ class Emitter {
         Vec3 toward = o.ports.back().p - *o.centre;
         Vec3 perp = toward - toward.dot(d_) * d_;
         if (perp.norm() < 1e-6) {
-          ctx_.warnings.push_back(
-              {ctx_.file, ctx_.At(o.line), "OLET", "its branch runs along the pipe; not modelled"});
+          ctx_.warnings.push_back({ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
+                                   "its branch runs along the pipe; not modelled"});
           continue;
         }
         double ang = units::Deg(std::acos(std::clamp(toward.normalized().dot(d_), -1.0, 1.0)));
         if (std::abs(ang - 90) > 5)
           ctx_.warnings.push_back(
-              {ctx_.file, ctx_.At(o.line), "OLET",
+              {ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
                "branch at " + Num(ang, 1) + "° to the pipe, modelled as perpendicular"});
         Opening op;
         op.pos = (*o.centre - pend_p0_).dot(d_);
@@ -317,7 +317,7 @@ class Emitter {
         op.line = o.line;
         if (op.pipe.id_mm > pend_pipe_.id_mm) {
           ctx_.warnings.push_back(
-              {ctx_.file, ctx_.At(o.line), "OLET",
+              {ctx_.FileOf(o.line), ctx_.At(o.line), "OLET",
                "branch bore larger than the pipe's; modelled with the pipe's bore"});
           op.pipe = pend_pipe_;
         }
@@ -331,7 +331,7 @@ class Emitter {
     Vec3 v = target - p_;
     double L = v.dot(d_);
     if (L < 1.0) {
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "is " + Num(L, 2) + " mm long along the route; modelled 1 mm long"});
       L = 1.0;
     }
@@ -346,7 +346,7 @@ class Emitter {
       Vec3 flat = (dr > 0 ? 1.0 : -1.0) * lateral.normalized();
       if (c.flat && c.flat->dot(flat) < 0.5)
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.flat_line), "FLAT-DIRECTION",
+            {ctx_.FileOf(c.flat_line), ctx_.At(c.flat_line), "FLAT-DIRECTION",
              c.flat_text + " disagrees with the end points (their offset keeps the " +
                  "side towards " + Num(flat.x(), 2) + "," + Num(flat.y(), 2) + "," +
                  Num(flat.z(), 2) + " in line); the end points are used"});
@@ -358,7 +358,7 @@ class Emitter {
     } else {
       if (ecc)
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              "its END-POINTs are on one axis (no offset)" +
                  std::string(c.flat ? " though FLAT-DIRECTION says " + c.flat_text : "") +
                  "; modelled as concentric, following the end points"});
@@ -380,7 +380,7 @@ class Emitter {
     const double theta = std::acos(std::clamp(d_.dot(bh), -1.0, 1.0));
     const double deg = units::Deg(theta), deg_geom = units::Deg(theta_geom);
     if (std::abs(deg - deg_geom) > 0.5)
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "the route arrives at " + Num(std::abs(deg - deg_geom), 2) +
                                    "° to its first leg (END-POINT to CENTRE-POINT); it turns " +
                                    Num(deg, 2) + "° onto its second leg instead of the " +
@@ -390,13 +390,13 @@ class Emitter {
     std::string src = Src(c);
     if (R < rmin) {
       if (!sharp_ok)
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                  "radius " + Num(R, 2) + " mm is not larger than the bore radius " +
                                      Num(pipe.bore_r(), 2) + " mm; modelled with R = " +
                                      Num(rmin, 2) + " mm (1.01 x bore radius)"});
       else
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              what + " turns " + Num(deg, 1) + "° at its CENTRE-POINT (a mitre, R = " + Num(R, 1) +
                  " mm); modelled as a bend of R = " + Num(rmin, 2) +
                  " mm (1.01 x bore radius), the tightest the model bends; no tracked robot "
@@ -444,11 +444,11 @@ class Emitter {
       // End points in line with the centre: no turn (e.g. a valve written as a BEND).
       if (a.norm() >= 1e-6 && b.norm() >= 1e-6)
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              "its END-POINTs are in line with its CENTRE-POINT (no turn); read as a straight"});
       else
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.centre_line), "CENTRE-POINT",
+            {ctx_.FileOf(c.centre_line), ctx_.At(c.centre_line), "CENTRE-POINT",
              "coincides with an END-POINT of the " + c.keyword + "; read as a straight"});
       if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
         EmitReducer(c, pin, pout, target, s);
@@ -457,17 +457,16 @@ class Emitter {
       return;
     }
     if (a.normalized().dot(b.normalized()) > 0.99999)
-      throw InputError(ctx_.file, ctx_.At(c.centre_line), "CENTRE-POINT",
-                       "both END-POINTs of the " + c.keyword + " at line " +
-                           std::to_string(c.line) +
+      throw InputError(ctx_.FileOf(c.centre_line), ctx_.At(c.centre_line), "CENTRE-POINT",
+                       "both END-POINTs of the " + c.keyword + " at line " + ctx_.LineName(c.line) +
                            " lie on one side of it: a 180° turn cannot be written with a corner");
     if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "its ends have different bores; modelled with the inlet's bore"});
     const bool sharp = c.keyword == "VALVE-ANGLE" || c.keyword == "INSTRUMENT-ANGLE";
     if (sharp)
       ctx_.warnings.push_back(
-          {ctx_.file, ctx_.At(c.line), c.keyword,
+          {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
            "an angle valve: modelled as a bend through its CENTRE-POINT (its body turns "
            "sharply inside)"});
     EmitBend(c, pin, *c.centre, a, b, sharp, "the angle valve's body");
@@ -480,8 +479,8 @@ class Emitter {
     Vec3 a = c.ports[s.in].p - cp, b = c.ports[s.out].p - cp;
     if (a.norm() < 1e-6 || b.norm() < 1e-6)
       throw InputError(
-          ctx_.file, ctx_.At(c.centre_line), "CENTRE-POINT",
-          "coincides with a port of the " + c.keyword + " at line " + std::to_string(c.line));
+          ctx_.FileOf(c.centre_line), ctx_.At(c.centre_line), "CENTRE-POINT",
+          "coincides with a port of the " + c.keyword + " at line " + ctx_.LineName(c.line));
     const Vec3 bh = b.normalized();
     const double turn = units::Deg(std::acos(std::clamp(d_.dot(bh), -1.0, 1.0)));
     // The other ports, largest bore first: the branch opening(s) of a run-through.
@@ -497,7 +496,7 @@ class Emitter {
       Vec3 tow = c.ports[k].p - cp;
       Vec3 perp = tow - tow.dot(d_) * d_;
       if (perp.norm() < 1e-6) {
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                  "its branch runs along the run; read as a straight"});
         EmitStraight(c, pin, c.ports[s.out].p, static_cast<size_t>(-1));
         return;
@@ -505,18 +504,18 @@ class Emitter {
       double ang = units::Deg(std::acos(std::clamp(tow.normalized().dot(d_), -1.0, 1.0)));
       if (std::abs(ang - 90) > 5)
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              "its branch leaves at " + Num(ang, 1) + "° to the run; modelled as perpendicular"});
       if (others.size() > 1)
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              std::to_string(others.size()) + " branches; the largest is modelled as the opening"});
       if (c.keyword != "TEE" && c.keyword != "TEE-SET-ON" && c.keyword != "TEE-STUB" &&
           c.keyword != "CROSS")
-        ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword, "read as a tee on the run (straight through)"});
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
+                                 "read as a tee on the run (straight through)"});
       if (pb.id_mm > pin.id_mm) {
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                  "the route runs through its smaller bore; the branch opening is "
                                  "modelled with the run's bore"});
         pb = pin;
@@ -524,7 +523,7 @@ class Emitter {
       double C = std::min(a.norm(), b.norm());
       std::string src = Src(c);
       if (C < pb.bore_r()) {
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                  "its run is " + Num(a.norm() + b.norm(), 1) +
                                      " mm long, shorter than its branch bore (" +
                                      Num(2 * pb.bore_r(), 1) +
@@ -544,7 +543,7 @@ class Emitter {
       AddFitting(f, pin, c.line, src);
       p_ += 2 * C * d_;
       if (std::abs(pin.id_mm - pout.id_mm) > 1e-6)
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                  "its run ends have different bores; modelled with the inlet's"});
       return;
     }
@@ -553,7 +552,7 @@ class Emitter {
       BorePipe pb = pout;
       if (pb.id_mm > pin.id_mm + 1e-9) {
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.line), c.keyword,
+            {ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
              "the route turns from a smaller into a larger bore; the turn is modelled with the "
              "smaller bore"});
         pb = pin;
@@ -578,7 +577,7 @@ class Emitter {
         c, pin, cp, a, b, true,
         "the " + c.keyword + "'s way from " + c.ports[s.in].name + " to " + c.ports[s.out].name);
     if (!others.empty())
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(c.line), c.keyword,
+      ctx_.warnings.push_back({ctx_.FileOf(c.line), ctx_.At(c.line), c.keyword,
                                "the opening of its other port(s) at the turn is not modelled"});
   }
 

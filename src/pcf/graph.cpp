@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <unordered_map>
 
 #include "core/units.h"
@@ -63,14 +64,14 @@ class RouteFinder {
           if (k == in)
             throw OptionError("branch", std::to_string(b.line) + ":" + b.port +
                                             ": the route enters the " + c.keyword + " at line " +
-                                            std::to_string(c.line) +
+                                            ctx_.LineName(c.line) +
                                             " through that port; name another");
           return k;
         }
       std::string list;
       for (const auto& p : c.ports) list += (list.empty() ? "" : ", ") + p.name;
       throw OptionError("branch", std::to_string(b.line) + ":" + b.port + ": the " + c.keyword +
-                                      " at line " + std::to_string(c.line) + " has no port " +
+                                      " at line " + ctx_.LineName(c.line) + " has no port " +
                                       b.port + " (allowed: " + list + ")");
     }
     return order[0];
@@ -137,32 +138,32 @@ class RouteFinder {
       if (next < 0) {  // an open end
         w.clean_end = true;
         if (step_line)
-          w.notes.push_back({ctx_.file, ctx_.At(c.ports[out].line), c.keyword,
+          w.notes.push_back({ctx_.FileOf(c.ports[out].line), ctx_.At(c.ports[out].line), c.keyword,
                              "the bore steps without a reducer here (into the component at line " +
-                                 std::to_string(step_line) + "); the route ends here"});
+                                 ctx_.LineName(step_line) + "); the route ends here"});
         break;
       }
       const int at_line = c.ports[out].line;
       if (node.ports.size() > 2) {
         std::string lines;
         for (auto [cj, k] : node.ports)
-          lines += (lines.empty() ? "" : ", ") + std::to_string(ctx_.C(cj).line);
-        w.notes.push_back({ctx_.file, ctx_.At(at_line), c.keyword,
+          lines += (lines.empty() ? "" : ", ") + ctx_.LineName(ctx_.C(cj).line);
+        w.notes.push_back({ctx_.FileOf(at_line), ctx_.At(at_line), c.keyword,
                            std::to_string(node.ports.size()) +
                                " components meet at this end point without a tee (lines " + lines +
                                "); the route takes the one most in line"});
       }
       if (best < kInLine) {
         w.notes.push_back(
-            {ctx_.file, ctx_.At(at_line), c.keyword,
+            {ctx_.FileOf(at_line), ctx_.At(at_line), c.keyword,
              "the line turns " + Num(units::Deg(std::acos(std::clamp(best, -1.0, 1.0))), 1) +
                  "° at this end point without a bend (into the " + ctx_.C(next).keyword +
-                 " at line " + std::to_string(ctx_.C(next).line) + "); the route ends here"});
+                 " at line " + ctx_.LineName(ctx_.C(next).line) + "); the route ends here"});
         break;
       }
       if (visited[next]) {
         w.notes.push_back(
-            {ctx_.file, ctx_.At(ctx_.C(next).line), "route",
+            {ctx_.FileOf(ctx_.C(next).line), ctx_.At(ctx_.C(next).line), "route",
              "the route comes back to the component at this line (a loop); it stops there"});
         break;
       }
@@ -176,14 +177,20 @@ class RouteFinder {
   std::vector<Step> ChooseRoute() {
     if (ctx_.open_nodes.empty()) {
       int line = ctx_.parsed.comps[ctx_.selected.front()].line;
-      throw InputError(ctx_.file, ctx_.At(line), "route",
+      throw InputError(ctx_.FileOf(line), ctx_.At(line), "route",
                        "pipeline \"" + ctx_.pipeline_name +
                            "\" has no open end to start from (every end "
                            "is capped or joined; " +
                            std::to_string(ctx_.graph.nodes.size()) + " joints)");
     }
     std::vector<std::pair<int, int>> starts;
-    if (ctx_.opt.start) {
+    if (ctx_.opt.start && ctx_.opt.start->open_end) {
+      if (*ctx_.opt.start->open_end >= ctx_.open_nodes.size())
+        throw OptionError("start", "open end " + std::to_string(*ctx_.opt.start->open_end) +
+                                       " does not exist (the plant has " +
+                                       std::to_string(ctx_.open_nodes.size()) + ")");
+      starts.push_back(ctx_.open_nodes[*ctx_.opt.start->open_end]);
+    } else if (ctx_.opt.start) {
       starts.push_back(FindStart());
     } else {
       starts = ctx_.open_nodes;
@@ -219,7 +226,8 @@ class RouteFinder {
     bool any_length = false;
     for (const auto& s : best->path) any_length = any_length || ctx_.StepLength(s) > 0;
     if (!any_length)
-      throw InputError(ctx_.file, ctx_.At(ctx_.C(best->path.front().comp).line), "route",
+      throw InputError(ctx_.FileOf(ctx_.C(best->path.front().comp).line),
+                       ctx_.At(ctx_.C(best->path.front().comp).line), "route",
                        "the route from this line has no length");
     return best->path;
   }
@@ -270,9 +278,34 @@ class RouteFinder {
 
 }  // namespace
 
+namespace {
+const SourceFile* SourceOf(const std::vector<SourceFile>& sources, int line) {
+  for (auto it = sources.rbegin(); it != sources.rend(); ++it)
+    if (line >= it->first_line) return &*it;
+  return sources.empty() ? nullptr : &sources.front();
+}
+}  // namespace
+
 SourceLoc Context::At(int line) const {
   const auto& fc = parsed.first_col;
-  return {line, line > 0 && line < static_cast<int>(fc.size()) ? fc[line] : 1};
+  return {LocalLine(line), line > 0 && line < static_cast<int>(fc.size()) ? fc[line] : 1};
+}
+
+int Context::LocalLine(int line) const {
+  const SourceFile* s = SourceOf(sources, line);
+  return s && line > 0 ? line - s->first_line + 1 : line;
+}
+
+const std::string& Context::FileOf(int line) const {
+  const SourceFile* s = SourceOf(sources, line);
+  return s ? s->file : file;
+}
+
+std::string Context::LineName(int line) const {
+  const SourceFile* s = SourceOf(sources, line);
+  if (!s || s == &sources.front()) return std::to_string(line);
+  return std::to_string(LocalLine(line)) + " of " +
+         std::filesystem::path(s->file).filename().string();
 }
 
 bool Context::Closed(int ci) const {
@@ -368,7 +401,7 @@ void CollectEnds(Context& ctx) {
       if (joined) continue;
       const Component& c = ctx.parsed.comps[ci];
       ctx.open_nodes.push_back({ci, k});
-      ctx.ends.push_back({c.ports[k].line, c.line, c.keyword, node.p, c.ports[k].bore});
+      ctx.ends.push_back({"", c.ports[k].line, c.line, c.keyword, node.p, c.ports[k].bore});
     }
   }
 }
@@ -386,7 +419,7 @@ void ReportGraphWarnings(Context& ctx, const std::vector<Step>& path) {
   for (int n : route_nodes) {
     const Node& node = ctx.graph.nodes[n];
     if (node.gap > 0.01)
-      ctx.warnings.push_back({ctx.file, ctx.At(node.gap_line), "END-POINT",
+      ctx.warnings.push_back({ctx.FileOf(node.gap_line), ctx.At(node.gap_line), "END-POINT",
                               "a gap of " + Num(node.gap, 3) +
                                   " mm to the neighbouring component's end "
                                   "(joined: within --tolerance-mm " +
@@ -398,13 +431,14 @@ void ReportGraphWarnings(Context& ctx, const std::vector<Step>& path) {
       double d = (ctx.ends[i].point_mm - ctx.ends[j].point_mm).norm();
       if (d < 1e-9) continue;  // one joint: a bore step, reported on the route
       if (d < 10 * ctx.opt.tolerance_mm)
-        ctx.warnings.push_back({ctx.file, ctx.At(ctx.ends[i].line), "END-POINT",
+        ctx.warnings.push_back({ctx.FileOf(ctx.ends[i].line), ctx.At(ctx.ends[i].line), "END-POINT",
                                 "open end " + Num(d, 3) + " mm from the open end at line " +
-                                    std::to_string(ctx.ends[j].line) +
+                                    ctx.LineName(ctx.ends[j].line) +
                                     ": not joined (beyond --tolerance-mm " +
                                     Num(ctx.opt.tolerance_mm, 3) + ")"});
     }
   // Components off the route, grouped by connected piece.
+  if (ctx.opt.plant) return;
   std::vector<int> off;
   for (int ci : ctx.selected)
     if (!on[ci] && !ctx.C(ci).collapsed &&
@@ -431,10 +465,10 @@ void ReportGraphWarnings(Context& ctx, const std::vector<Step>& path) {
     std::sort(group.begin(), group.end());
     ++groups;
     int first = ctx.C(group.front()).line, last = ctx.C(group.back()).line;
-    ctx.warnings.push_back({ctx.file, ctx.At(first), ctx.C(group.front()).keyword,
+    ctx.warnings.push_back({ctx.FileOf(first), ctx.At(first), ctx.C(group.front()).keyword,
                             std::to_string(group.size()) + " component(s) off the route (lines " +
-                                std::to_string(first) +
-                                (last != first ? "-" + std::to_string(last) : "") +
+                                ctx.LineName(first) +
+                                (last != first ? "-" + ctx.LineName(last) : "") +
                                 "); pick another route with --start or --branch"});
   }
   (void)groups;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "core/files.h"
@@ -46,35 +47,87 @@ class Importer {
     ctx_.opt = opt;
   }
 
-  Import Run(const std::string& raw_text) {
+  Import Run(const std::vector<Source>& sources) {
     // The options first: they are the user's input too.
     if (!(ctx_.opt.tolerance_mm >= 0.001) || ctx_.opt.tolerance_mm > 100)
       throw OptionError("tolerance_mm", Num(ctx_.opt.tolerance_mm, 4) +
                                             " is outside the allowed range [0.001, 100] mm");
     CheckSchedule();
-    std::string text = raw_text;
-    if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-    if (!ValidUtf8(text)) text = Latin1ToUtf8(text);
-    if (!LooksLikePcf(text))
-      throw InputError(
-          ctx_.file, {}, "",
-          "is not a piping PCF file: it has no ISOGEN-FILES, UNITS-BORE, UNITS-CO-ORDS or "
-          "PIPELINE-REFERENCE record (a .pcf can also be an FPGA pin file or a VPN "
-          "profile); a network file is JSON (pipeclimb-network/1)");
-    ctx_.parsed = ParseRecords(ctx_.file, Tokenize(text, ctx_.file));
+    for (size_t k = 0; k < sources.size(); ++k) {
+      std::string text = sources[k].text;
+      const std::string& file = sources[k].file;
+      if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+      if (!ValidUtf8(text)) text = Latin1ToUtf8(text);
+      if (!LooksLikePcf(text))
+        throw InputError(
+            file, {}, "",
+            "is not a piping PCF file: it has no ISOGEN-FILES, UNITS-BORE, UNITS-CO-ORDS or "
+            "PIPELINE-REFERENCE record (a .pcf can also be an FPGA pin file or a VPN "
+            "profile); a network file is JSON (pipeclimb-network/1)");
+      Merge(file, ParseRecords(file, Tokenize(text, file)));
+    }
     ctx_.warnings = ctx_.parsed.warnings;
     SelectPipeline();
     ctx_.bores.emplace(ctx_.file, ctx_.parsed.bore_inch, ctx_.opt.schedule, &ctx_.warnings);
+    ctx_.bores->locate = [this](int line) {
+      return std::make_pair(ctx_.FileOf(line), ctx_.LocalLine(line));
+    };
     ctx_.graph = BuildGraph(ctx_.parsed.comps, ctx_.selected, ctx_.opt.tolerance_mm);
     CollectEnds(ctx_);
     CheckBendGeometry();
-    const RouteChoice choice = ChooseRoute(ctx_);
+    RouteChoice choice = ChooseRoute(ctx_);
+    if (ctx_.opt.reverse) Reverse(choice);
     ReportGraphWarnings(ctx_, choice.path);
     const Emitted emitted = EmitRoute(ctx_, choice.path);
     return Finish(choice, emitted);
   }
 
  private:
+  // Appends a file's records: its lines numbered on from the files before it.
+  void Merge(const std::string& file, Parsed p) {
+    Parsed& m = ctx_.parsed;
+    if (ctx_.sources.empty()) {
+      ctx_.sources.push_back({file, 1, static_cast<int>(p.first_col.size())});
+      m = std::move(p);
+      return;
+    }
+    const int offset = static_cast<int>(m.first_col.size());
+    ctx_.sources.push_back({file, offset + 1, static_cast<int>(p.first_col.size())});
+    m.first_col.insert(m.first_col.end(), p.first_col.begin(), p.first_col.end());
+    const int pipelines = static_cast<int>(m.pipelines.size());
+    for (auto& pl : p.pipelines) {
+      if (pl.line > 0) pl.line += offset;
+      m.pipelines.push_back(pl);
+    }
+    if (p.pipelines.empty())
+      m.pipelines.push_back(
+          {"(unnamed in " + std::filesystem::path(file).filename().string() + ")", 0});
+    // Bores in the first file's unit.
+    const double bore_scale = p.bore_inch == m.bore_inch ? 1.0 : (p.bore_inch ? 25.4 : 1 / 25.4);
+    for (auto& c : p.comps) {
+      for (int* l : {&c.line, &c.centre_line, &c.angle_line, &c.bend_radius_line, &c.flat_line})
+        if (*l > 0) *l += offset;
+      for (auto& port : c.ports) {
+        if (port.line > 0) port.line += offset;
+        port.bore *= bore_scale;
+      }
+      c.pipeline = pipelines + std::max(c.pipeline, 0);
+      m.comps.push_back(std::move(c));
+    }
+    m.warnings.insert(m.warnings.end(), p.warnings.begin(), p.warnings.end());
+  }
+
+  // The walk driven back: from its far end to its start. A closed end (cap, blind) is left out.
+  void Reverse(RouteChoice& choice) {
+    std::vector<Step>& path = choice.path;
+    if (path.size() > 1 && path.back().out < 0) {
+      choice.length_mm -= ctx_.StepLength(path.back());
+      path.pop_back();
+    }
+    std::reverse(path.begin(), path.end());
+    for (Step& st : path) std::swap(st.in, st.out);
+  }
+
   void CheckSchedule() {
     bool known = false;
     for (const auto& n : standards::PipeNpsList())
@@ -108,7 +161,7 @@ class Importer {
                                           " (allowed: " + (names.empty() ? "none" : names) +
                                           ", or all)");
     } else if (pl.size() > 1) {
-      ctx_.warnings.push_back({ctx_.file, ctx_.At(pl[0].line), "PIPELINE-REFERENCE",
+      ctx_.warnings.push_back({ctx_.FileOf(pl[0].line), ctx_.At(pl[0].line), "PIPELINE-REFERENCE",
                                "the file holds " + std::to_string(pl.size()) + " pipelines (" +
                                    names + "); imported the first, \"" + pl[0].name +
                                    "\" (choose with --pipeline NAME, or --pipeline all)"});
@@ -120,8 +173,8 @@ class Importer {
     }
     ctx_.pipeline_name = chosen == -1 ? "all" : (pl.empty() ? "(unnamed)" : pl[chosen].name);
     if (ctx_.selected.empty())
-      throw InputError(ctx_.file, ctx_.At(pl.empty() ? 0 : pl[std::max(chosen, 0)].line),
-                       "PIPELINE-REFERENCE",
+      throw InputError(ctx_.FileOf(pl.empty() ? 0 : pl[std::max(chosen, 0)].line),
+                       ctx_.At(pl.empty() ? 0 : pl[std::max(chosen, 0)].line), "PIPELINE-REFERENCE",
                        "pipeline \"" + ctx_.pipeline_name +
                            "\" has no piping components (PIPE, ELBOW, "
                            "TEE, ...); nothing to route");
@@ -141,15 +194,15 @@ class Importer {
       const double R = 0.5 * (la + lb) / std::tan(units::Rad(0.5 * deg));
       const bool fitting = c.keyword == "ELBOW" || c.keyword == "BEND";
       if (fitting && std::abs(la - lb) > 0.01 + 1e-3 * std::max(la, lb))
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.centre_line), c.keyword,
+        ctx_.warnings.push_back({ctx_.FileOf(c.centre_line), ctx_.At(c.centre_line), c.keyword,
                                  "its legs from the CENTRE-POINT differ (" + Num(la, 2) + " and " +
                                      Num(lb, 2) + " mm); the radius uses their mean"});
       if (c.angle && std::abs(*c.angle / 100.0 - deg) > 0.5) {
         const bool included = std::abs(*c.angle / 100.0 - (180 - deg)) <= 0.5;
         ctx_.warnings.push_back(
-            {ctx_.file, ctx_.At(c.angle_line), "ANGLE",
+            {ctx_.FileOf(c.angle_line), ctx_.At(c.angle_line), "ANGLE",
              Num(*c.angle, 0) + " (" + Num(*c.angle / 100.0, 2) + "°) disagrees with the " +
-                 c.keyword + " at line " + std::to_string(c.line) +
+                 c.keyword + " at line " + ctx_.LineName(c.line) +
                  ": its END-POINT/CENTRE-POINT geometry gives a " + Num(deg, 2) + "° turn (R " +
                  Num(R, 2) + " mm)" +
                  (included ? "; " + Num(*c.angle / 100.0, 2) +
@@ -158,11 +211,11 @@ class Importer {
                  "; the geometry is used"});
       }
       if (c.bend_radius && std::abs(*c.bend_radius - R) > std::max(1.0, 0.01 * R))
-        ctx_.warnings.push_back({ctx_.file, ctx_.At(c.bend_radius_line), "BEND-RADIUS",
-                                 Num(*c.bend_radius, 2) + " mm disagrees with the " + c.keyword +
-                                     " at line " + std::to_string(c.line) +
-                                     ": its geometry gives R = " + Num(R, 2) + " mm for " +
-                                     Num(deg, 2) + "°; the geometry is used"});
+        ctx_.warnings.push_back(
+            {ctx_.FileOf(c.bend_radius_line), ctx_.At(c.bend_radius_line), "BEND-RADIUS",
+             Num(*c.bend_radius, 2) + " mm disagrees with the " + c.keyword + " at line " +
+                 ctx_.LineName(c.line) + ": its geometry gives R = " + Num(R, 2) + " mm for " +
+                 Num(deg, 2) + "°; the geometry is used"});
     }
   }
 
@@ -175,20 +228,45 @@ class Importer {
     std::set<int> on;
     for (const auto& s : path) on.insert(s.comp);
     out.route_components = static_cast<int>(on.size() + e.olets_on_route.size());
+    // Lines as each file numbers them.
+    for (const auto& src : ctx_.sources) out.files.push_back(src.file);
+    for (auto& p : out.pipelines) p.second = ctx_.LocalLine(p.second);
     out.open_ends = ctx_.ends;
+    for (End& e : out.open_ends) {
+      e.file = ctx_.FileOf(e.line);
+      e.line = ctx_.LocalLine(e.line);
+      e.component_line = ctx_.LocalLine(e.component_line);
+    }
     out.routes = choice.candidates;
+    for (Candidate& c : out.routes) {
+      c.start_line = ctx_.LocalLine(c.start_line);
+      c.end_line = ctx_.LocalLine(c.end_line);
+    }
     for (int ci : ctx_.selected) {
       const Component& c = ctx_.C(ci);
       if (c.role != Role::kJunction) continue;
-      Junction j{c.line, c.keyword, {}, on.count(ci) > 0};
+      Junction j{ctx_.LocalLine(c.line), c.keyword, {}, on.count(ci) > 0};
       for (const auto& p : c.ports) j.ports.push_back(p.name);
       out.junctions.push_back(j);
     }
-    out.start_line = ctx_.C(path.front().comp).line;
-    out.end_line = ctx_.C(path.back().comp).line;
+    // The plant's components, and where the route passes through each.
+    std::map<int, int> plant_index;
+    for (int ci : ctx_.selected) {
+      const Component& c = ctx_.C(ci);
+      if (c.collapsed || (c.role == Role::kOlet && c.end_count == 0)) continue;
+      double len = 0;
+      if (c.ports.size() >= 2) len = ctx_.StepLength({ci, 0, 1});
+      plant_index[ci] = static_cast<int>(out.plant.size());
+      out.plant.push_back({ctx_.FileOf(c.line), ctx_.LocalLine(c.line), c.keyword, len});
+    }
+    const int start_global = ctx_.C(path.front().comp).line;
+    const int end_global = ctx_.C(path.back().comp).line;
+    out.start_line = ctx_.LocalLine(start_global);
+    out.end_line = ctx_.LocalLine(end_global);
     out.route_length_estimate_mm = choice.length_mm;
     if (e.route.empty())
-      throw InputError(ctx_.file, ctx_.At(out.start_line), "route", "the route has no length");
+      throw InputError(ctx_.FileOf(start_global), ctx_.At(start_global), "route",
+                       "the route has no length");
 
     const std::string stem = std::filesystem::path(ctx_.file).filename().string();
     network::NetworkSpec& spec = out.spec;
@@ -197,12 +275,12 @@ class Importer {
     spec.name = ctx_.pipeline_name + " (" + stem + ")";
     spec.description = "Imported from the PCF file " + stem + ", pipeline " + ctx_.pipeline_name +
                        ": the route from the " + ctx_.C(path.front().comp).keyword + " at line " +
-                       std::to_string(out.start_line) + " to the " +
-                       ctx_.C(path.back().comp).keyword + " at line " +
-                       std::to_string(out.end_line) + " (" + std::to_string(out.route_components) +
-                       " of " + std::to_string(out.components) + " components" +
+                       ctx_.LineName(start_global) + " to the " + ctx_.C(path.back().comp).keyword +
+                       " at line " + ctx_.LineName(end_global) + " (" +
+                       std::to_string(out.route_components) + " of " +
+                       std::to_string(out.components) + " components" +
                        (e.end_closed ? ", ending closed" : "") + ").";
-    const SourceLoc start_loc = ctx_.At(out.start_line);
+    const SourceLoc start_loc = ctx_.At(start_global);
     spec.start_at = {start_loc, "start"};
     spec.pipe = Located(e.first_pipe.spec, {start_loc, "pipe"});
     spec.start_point = {RoundVec(e.start, 6), {start_loc, "start.point_mm"}};
@@ -225,10 +303,22 @@ class Importer {
     }
     if (out.max_deviation_mm > std::max(1.0, ctx_.opt.tolerance_mm))
       net.warnings.push_back(
-          {ctx_.file, ctx_.At(out.max_deviation_line), "route",
+          {ctx_.FileOf(out.max_deviation_line), ctx_.At(out.max_deviation_line), "route",
            "the route passes " + Num(out.max_deviation_mm, 2) +
                " mm from this end point of the file (the largest deviation; see the "
                "warnings above for why)"});
+    out.max_deviation_line = ctx_.LocalLine(out.max_deviation_line);
+    // Where the route passes through each component: the walk's lengths, scaled to the route's.
+    double walked = 0;
+    for (const auto& st : path) walked += ctx_.StepLength(st);
+    const double scale = walked > 0 ? route.length() / walked : 1.0;
+    double at = 0;
+    for (const auto& st : path) {
+      const double len = ctx_.StepLength(st) * scale;
+      if (auto it = plant_index.find(st.comp); it != plant_index.end())
+        out.route_path.push_back({it->second, at, at + len});
+      at += len;
+    }
     out.network = std::move(net);
     return out;
   }
@@ -239,7 +329,12 @@ class Importer {
 }  // namespace
 
 Import ImportPcf(const std::string& text, const std::string& file, const Options& options) {
-  return Importer(file, options).Run(text);
+  return ImportPcf(std::vector<Source>{{file, text}}, options);
+}
+
+Import ImportPcf(const std::vector<Source>& sources, const Options& options) {
+  if (sources.empty()) throw std::logic_error("ImportPcf: no sources");
+  return Importer(sources.front().file, options).Run(sources);
 }
 
 network::Network LoadNetworkFile(const std::string& path, const Options& options,

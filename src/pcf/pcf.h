@@ -22,7 +22,8 @@ using network::Vec3;
 /// Where the route starts: an open end by its END-POINT (or component) line, or by a point.
 struct Start {
   std::optional<int> line;
-  std::optional<Vec3> point;  ///< in the file's co-ordinate units
+  std::optional<Vec3> point;       ///< in the file's co-ordinate units
+  std::optional<size_t> open_end;  ///< by its index in Import::open_ends (a plant's launch point)
 };
 
 /// Leave the junction whose record is on `line` through `port` ("end1", "end2", "branch1", ...;
@@ -38,6 +39,12 @@ struct Options {
   std::vector<BranchChoice> branches;
   std::string schedule = "40";  ///< for bores the file gives no wall for
   double tolerance_mm = 1.0;    ///< end points closer than this are one joint
+  /// The route driven back: the walk from the start, reversed (it ends at the start's open end;
+  /// a cap or blind that ends the walk is left out: the robot comes back from the joint before
+  /// it). For retrieval (docs/formats.md, "survey").
+  bool reverse = false;
+  /// Every route of the plant is wanted (a survey): components off this route are no warning.
+  bool plant = false;
 };
 
 /// An option value that does not fit the file (a --start that is no open end, ...): the CLI
@@ -55,6 +62,7 @@ class OptionError : public InputError {
 
 /// An open end of the chosen pipeline(s).
 struct End {
+  std::string file;        ///< the file it is in (a plant of several files)
   int line = 0;            ///< line of the END-POINT (or BRANCH-POINT) at the end
   int component_line = 0;  ///< line of its component record
   std::string component;   ///< PIPE, FLANGE, ...
@@ -79,6 +87,22 @@ struct Candidate {
   std::string ends;  ///< how it ends
 };
 
+/// A piping component of the imported pipeline(s) (zero-length straights and olets, which are
+/// openings in a pipe, left out), for coverage.
+struct PlantComponent {
+  std::string file;
+  int line = 0;
+  std::string keyword;
+  double length_mm = 0;  ///< along its centre line (through its CENTRE-POINT for a corner or tee)
+};
+
+/// A component the route passes through and where, in route arc length (the walk's lengths scaled
+/// to the route's: the emitted route merges straights and may round corners).
+struct RouteComponent {
+  int component = 0;  ///< index in Import::plant
+  double s0_mm = 0, s1_mm = 0;
+};
+
 struct Import {
   network::NetworkSpec spec;  ///< the route as a pipeclimb-network/1 file says it
   network::Network network;   ///< the same, validated, with PCF lines as locations
@@ -93,6 +117,15 @@ struct Import {
   double route_length_estimate_mm = 0;
   double max_deviation_mm = 0;  ///< largest distance of a file joint from the route
   int max_deviation_line = 0;
+  std::vector<PlantComponent> plant;       ///< every component of the pipeline(s)
+  std::vector<RouteComponent> route_path;  ///< those on the route, in route order
+  std::vector<std::string> files;          ///< the input files, in order
+};
+
+/// One input file: its name (for messages) and its text.
+struct Source {
+  std::string file;
+  std::string text;
 };
 
 /// True when `text` is a piping PCF (ISOGEN-FILES, UNITS-BORE, UNITS-CO-ORDS or
@@ -104,6 +137,10 @@ bool LooksLikePcf(std::string_view text);
 /// and OptionError when an option does not fit the file; inconsistencies are warnings in
 /// `network.warnings`, each with its line.
 Import ImportPcf(const std::string& text, const std::string& file, const Options& options);
+/// Several files as one plant: their records joined into one graph by shared end points within
+/// the tolerance (a plant's isometrics meet at their continuation points), lines and messages in
+/// each file's own numbering. Bores in another unit than the first file's are converted.
+Import ImportPcf(const std::vector<Source>& sources, const Options& options);
 
 /// Reads a network file (limits::kMaxNetworkBytes, a regular file): pipeclimb-network/1 JSON, or
 /// a PCF file (detected by its content, or named .pcf) imported with `options`.

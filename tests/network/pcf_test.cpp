@@ -351,7 +351,7 @@ TEST_CASE("Real plant PCF files import with their bends' geometry", "[pcf][real]
     // Every open end's route imports too (the --start choices a user has).
     for (const auto& end : imp.open_ends) {
       PcfOptions opt;
-      opt.start = Start{end.line, std::nullopt};
+      opt.start = Start{end.line, std::nullopt, std::nullopt};
       INFO("--start " << end.line);
       PcfImport alt = ImportPcf(text, entry.path().string(), opt);
       CheckBendsMatchGeometry(alt, corners, &bends);
