@@ -32,6 +32,14 @@ Study::Study(const std::string& path, const robot::Robot& robot, const Options& 
   route_ = std::make_unique<network::Route>(std::move(net));
 }
 
+Study::Study(const std::string& path, pcf::Import import, const robot::Robot& robot,
+             const Options& options)
+    : path_(path), robot_(robot), options_(options) {
+  network::Network net = import.network;
+  import_ = std::move(import);
+  route_ = std::make_unique<network::Route>(std::move(net));
+}
+
 Study::~Study() = default;
 
 const kinematics::Timeline& Study::timeline() {

@@ -40,6 +40,9 @@ class Study {
   /// Loads and validates the network (pipeclimb-network/1 JSON or a PCF) and builds its route.
   /// Throws InputError.
   Study(const std::string& path, const robot::Robot& robot, const Options& options = {});
+  /// A route already imported (one of a plant's: the survey's), named `path` in messages.
+  Study(const std::string& path, pcf::Import import, const robot::Robot& robot,
+        const Options& options = {});
   ~Study();
   Study(const Study&) = delete;
   Study& operator=(const Study&) = delete;

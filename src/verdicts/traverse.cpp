@@ -133,22 +133,29 @@ BodyDof Between(const Sample& l, const Sample& r, double s) {
 
 }  // namespace
 
-double BranchStop(const network::Route& route, const robot::Robot& robot) {
+double BranchStop(const network::Route& route, const robot::Robot& robot, double from_s) {
   for (const auto& f : route.network().fittings)
-    if (const network::Tee* tee = f.get<network::Tee>(); tee && tee->follow_branch)
-      return route.fittings()[f.index].s0 + tee->center_to_end_mm - 0.5 * robot.robot_length_mm;
+    if (const network::Tee* tee = f.get<network::Tee>(); tee && tee->follow_branch) {
+      const double s =
+          route.fittings()[f.index].s0 + tee->center_to_end_mm - 0.5 * robot.robot_length_mm;
+      if (s >= from_s) return s;
+    }
   return kInf;
 }
 
 Traversal Traverse(const network::Route& route, const robot::Robot& robot, const PoseSolver& solver,
-                   double mu_deg, double step_mm, bool reuse_sections) {
+                   double mu_deg, double step_mm, bool reuse_sections, double from_s,
+                   const mechanics::BodyDof* first_guess) {
   Traversal T;
   T.mu_deg = mu_deg;
   const kinematics::Timeline tl = kinematics::MakeTimeline(route, robot);
-  const double a = tl.start_s_mm, b = tl.end_s_mm;
+  const double b = tl.end_s_mm;
+  const double a = std::clamp(from_s, tl.start_s_mm, b);
+  const bool mid_start = a > tl.start_s_mm;
   T.start_s = a;
   T.end_s = b;
-  const double branch_s = BranchStop(route, robot);
+  // A turn behind a robot that starts further on is not in its way.
+  const double branch_s = BranchStop(route, robot, a);
   for (auto& w : T.worst) w.margin = kInf;
 
   // ---- Events: where a probe meets a fitting boundary, a tee opening's edge or the branch turn.
@@ -392,9 +399,14 @@ Traversal Traverse(const network::Route& route, const robot::Robot& robot, const
     const PoseState* last = p1 ? &p1->pose : nullptr;
     const PoseState* before = p2 ? &p2->pose : nullptr;
     // Across a stretch where the pose is constant it is the last one; else extrapolated.
-    const BodyDof guess =
-        across_constant && last ? last->dof : mechanics::Extrapolate(last, before, s);
+    const BodyDof guess = !last && first_guess      ? *first_guess
+                          : across_constant && last ? last->dof
+                                                    : mechanics::Extrapolate(last, before, s);
     Sample x = solve(s, guess, &warm);
+    if (!p1 && mid_start && !x.pose.balanced) {
+      SolverWarm cold;
+      x = solve(s, guess, &cold, /*wide=*/true);
+    }
     if (!x.ok() || (p1 && !Continuous(*p1, guess, x))) {
       if (!p1) {  // the first pose fails: it cannot start
         T.reach_s = x.s;

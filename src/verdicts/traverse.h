@@ -41,15 +41,22 @@ struct Traversal {
 };
 
 /// Where the route's first turn into a tee branch stops the robot: the body centre when the
-/// robot's front reaches the turn (+inf: no such turn).
-double BranchStop(const network::Route& route, const robot::Robot& robot);
+/// robot's front reaches the turn (+inf: no such turn); only turns it meets from `from_s` on.
+double BranchStop(const network::Route& route, const robot::Robot& robot, double from_s = -1e300);
 
 /// The traverse of one orientation. `reuse_sections`: a section (the stretch between two
 /// constant ones) that the robot meets as it met an earlier one, in the same state, is taken
 /// from that one (docs/model.md §7); false solves every section (the tests' reference).
+/// `from_s`: the body centre starts there instead of at the route's start (a robot driven back
+/// from where it stopped; the first pose is searched for widely when the nearby one does not hold).
+/// `first_guess`: the first pose's guess (the pose the robot is in there), else the centred one.
 Traversal Traverse(const network::Route& route, const robot::Robot& robot,
                    const mechanics::PoseSolver& solver, double mu_deg, double step_mm,
-                   bool reuse_sections = true);
+                   bool reuse_sections = true, double from_s = -1e300,
+                   const mechanics::BodyDof* first_guess = nullptr);
+
+/// One traverse as check reports it: reach, first failure, each check's worst place and status.
+Orientation Summarise(const network::Route& route, const robot::Robot& robot, const Traversal& t);
 
 /// The route's mirror symmetry (docs/model.md §7): when the centre line, every bend, tee branch
 /// and eccentric reducer's offset and gravity lie in one plane (a vertical one), and the wall is

@@ -278,7 +278,7 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
   o.poses = t.poses;
   bool warn = false;
   // A turn into a branch beyond the reach is not passed: it is not reached.
-  const double branch_s = BranchStop(route, robot);
+  const double branch_s = BranchStop(route, robot, t.start_s);
   const bool turn_unreached = std::isfinite(branch_s) && !t.complete && t.reach_s < branch_s - 1e-9;
   auto unreached = [&](CheckKind c, std::string message) {
     Verdict v;
@@ -358,6 +358,10 @@ std::string Direction(const network::Vec3& v) {
 }
 
 }  // namespace
+
+Orientation Summarise(const network::Route& route, const robot::Robot& robot, const Traversal& t) {
+  return Report(route, robot, t);
+}
 
 std::string_view CheckResult::Overall() const {
   size_t pass = 0;
