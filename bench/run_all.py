@@ -145,6 +145,14 @@ def main():
         plant_line(line)
         secs, _ = timed([cli, "check", line, "--mu", "all"], repeat=3)
         row("check, plant line", "480 m, 85 fittings (`bench/run_all.py` `plant_line`), `check --mu all`, both cores, best of 3", secs, 3.0)
+    with tempfile.TemporaryDirectory() as tmp:
+        line = os.path.join(tmp, "plant-line.pcf")
+        subprocess.run([sys.executable, str(ROOT / "tests/pcf/make_plants.py"), "--bench-line", line],
+                       check=True, stderr=subprocess.DEVNULL)
+        secs, mb = timed([cli, "survey", line, "--sweep", "30"])
+        row("survey, plant line", "277 components, 486 m, 6 open ends (`make_plants.py --bench-line`), "
+            "`survey --sweep 30` (4 rolls; the target is for all 120), both cores", secs, 20.0,
+            ", %.0f MB" % mb)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="pipeclimb-bench."))
     try:
         secs, _ = timed([cli, "render", paper, "--mu", "30", "--frames", "24", "--size", "1280x720",

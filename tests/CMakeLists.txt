@@ -21,8 +21,9 @@ add_executable(pipeclimb_tests
   mechanics/suspension_test.cpp
   verdicts/check_test.cpp
   dynamics/dynamics_test.cpp
+  survey/survey_test.cpp
   render/render_test.cpp)
-target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
+target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_survey pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
 target_include_directories(pipeclimb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -29,5 +29,6 @@ void SetupReport(CLI::App& app, Runner* run);
 /// Returns only on failure (exit code 3, with the reason on stderr).
 int RunPictures(int argc, char** argv);
 void SetupImport(CLI::App& app, Runner* run);
+void SetupSurvey(CLI::App& app, Runner* run);
 
 }  // namespace pipeclimb::cli

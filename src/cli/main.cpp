@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   app.add_subcommand("report", kReportHelp)->allow_extras();
 #endif
   SetupImport(app, &run);
+  SetupSurvey(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -31,3 +31,9 @@ add_test(NAME step_independence_real_pcf
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(step_independence_real_pcf PROPERTIES LABELS heavy TIMEOUT 1800
                      SKIP_RETURN_CODE 77)
+# Every real plant PCF surveyed at every orientation, its record checked against itself computed
+# another way (skipped, exit 77, without ../shared/data/pcf).
+add_test(NAME survey_real_pcf
+  COMMAND bash -c "shopt -s nullglob; f=(${PROJECT_SOURCE_DIR}/../shared/data/pcf/*.pcf); [ \${#f[@]} -gt 0 ] || exit 77; exec python3 ${CMAKE_CURRENT_SOURCE_DIR}/survey_real_pcf.py $<TARGET_FILE:pipeclimb> \"\${f[@]}\""
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(survey_real_pcf PROPERTIES LABELS heavy TIMEOUT 1800 SKIP_RETURN_CODE 77)

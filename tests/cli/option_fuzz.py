@@ -56,6 +56,8 @@ COMMANDS = {
     "report": (["report", "NET", "--out", "OUT/rep", "--frames", "1"],
                ["--jobs", "--render-mu", "--frames", "--mu"]),
     "import": (["import", "PCF", "-o", "OUT/n.json"], ["--tolerance-mm", "--schedule"]),
+    "survey": (["survey", "PLANT", "--json", "--mu", "0", "--out", "OUT/s"],
+               ["--mu", "--step-mm", "--jobs", "--pcf-tolerance-mm", "--tolerance-mm", "--schedule"]),
 }
 
 
@@ -87,6 +89,7 @@ def run_case(binary, src, command, option, value):
         out = os.path.join(work, "out")
         os.mkdir(out)
         args = [a.replace("NET", net).replace("PCF", os.path.join(src, "tests/pcf/tee-reducer.pcf"))
+                .replace("PLANT", os.path.join(src, "tests/pcf/plant-two-a.pcf"))
                 .replace("OUT", out) for a in base]
         # The option under test replaces any value the base gives it.
         if option in args:

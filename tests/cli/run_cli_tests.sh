@@ -392,6 +392,41 @@ run import "$PCF" --branch twelve
 expect_err import_branch_garbage 2 '--branch: "twelve" is not LINE or LINE:PORT'
 run import tests/pcf/tee-reducer.pcf --branch 25:end9
 expect_err import_branch_bad_port 2 '--branch: "25:end9" is not LINE or LINE:PORT'
+
+# survey: its errors, its exit codes (0 every component covered, 1 not), its three records.
+run survey networks/mpc3-paper.json
+expect_err survey_network_file 2 'mpc3-paper\.json: survey reads PCF files .*check it with `pipeclimb check`'
+run survey tests/pcf/plant-two-a.pcf --json --csv
+expect_err survey_json_and_csv 2 '--json: --json and --csv cannot both be given'
+run survey tests/pcf/no-such.pcf
+expect_err survey_missing_file 2 'no-such\.pcf'
+run survey tests/pcf/latin1-two-pipelines.pcf --pipeline LINE-C
+expect_err survey_unknown_pipeline 2 '--pipeline: "LINE-C" is not a PIPELINE-REFERENCE'
+run survey tests/pcf/plant-two-a.pcf --mu 400
+expect_err survey_mu_range 2 '--mu'
+run survey tests/pcf/plant-two-a.pcf tests/pcf/plant-two-b.pcf --mu 0 --json
+if [ "$RC" -ne 0 ]; then fail survey_two_files_json "$(rc_why 0)"
+elif ! python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["format"] == "pipeclimb-survey/1", d["format"]
+assert d["coverage"]["components_covered"] == d["coverage"]["components_total"] == 8
+assert d["coverage"]["length_fraction"] == 1.0
+assert [l["line"] for l in d["launch_points"]] == [7, 20]
+assert d["routes"][0]["to"] == 2 and d["routes"][0]["retrievable"] is True
+assert d["recommended_launch_points"][0]["covered_fraction"] == 1.0
+' "$OUT" 2>"$TMP/py.err"; then fail survey_two_files_json "$(head -c 300 "$TMP/py.err")"
+else ok survey_two_files_json; fi
+run survey tests/pcf/plant-tee-branch-cap.pcf --mu 0 --csv
+if [ "$RC" -ne 1 ]; then fail survey_uncovered_exit_1 "$(rc_why 1)"
+elif [ "$(head -n 1 "$OUT")" != "file,line,component,length_mm,covered,from,blocked_by" ] || [ "$(grep -c ',0,' "$OUT")" -ne 3 ] || \
+     ! grep -q '"tests/pcf/plant-tee-branch-cap.pcf",19,PIPE,2848.00,0,"","on no route from a launch point: reachable only through a branch turn' "$OUT"; then
+  fail survey_uncovered_exit_1 "csv: $(short "$(tr '\n' ' ' <"$OUT")")"
+else ok survey_uncovered_exit_1; fi
+d_s=$(fresh_dir survey-out)
+run survey tests/pcf/plant-two-a.pcf --mu 0 --out "$d_s/s"
+if [ "$RC" -eq 0 ] && [ -s "$d_s/s/survey.json" ] && [ -s "$d_s/s/survey.csv" ] && cmp -s "$OUT" "$d_s/s/survey.txt"; then ok survey_out_equals_stdout
+else fail survey_out_equals_stdout "exit $RC; $(ls -A "$d_s/s" 2>&1 | tr '\n' ' ')"; fi
 run import tests/pcf/tee-reducer.pcf --branch 25:end1
 expect_err import_branch_entry_port 2 '--branch: 25:end1: the route enters the TEE at line 25 through that port'
 run import "$PCF" --schedule 41

@@ -1,0 +1,129 @@
+// `pipeclimb survey PCF... [--robot R] [--mu all|LIST] [--json|--csv] [--out DIR]`: every route of
+// a plant line from each open end, in and back out, and the line's coverage
+// (pipeclimb-survey/1, docs/formats.md "survey"). Exit 0 when every component is covered, 1 when
+// some are not.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "cli/common.h"
+#include "cli/options.h"
+#include "core/limits.h"
+#include "survey/survey.h"
+
+namespace pipeclimb::cli {
+namespace {
+
+struct SurveyOptions {
+  std::vector<std::string> files;
+  std::string robot;
+  std::string mu = "all";
+  double sweep_deg = 0;
+  double step_mm = verdicts::kDefaultStepMm;
+  int jobs = 0;
+  bool json = false, csv = false;
+  std::string out;
+  std::string pipeline = "all";
+  std::string schedule = "40";
+  double pcf_tolerance_mm = 1.0;
+  WallOptions wall;
+};
+
+int RunSurvey(const SurveyOptions& opt) {
+  if (opt.json && opt.csv)
+    throw InputError("command line", {}, "--json", "--json and --csv cannot both be given");
+  const std::vector<double> mus =
+      ParseMuOption(opt.mu == "all" && opt.sweep_deg > 0 ? "" : opt.mu, opt.sweep_deg);
+  const robot::Robot robot = LoadRobotOption(opt.robot);
+  std::vector<std::string> inputs = opt.files;
+  if (!opt.robot.empty()) inputs.push_back(opt.robot);
+  std::optional<files::OutputDir> out;
+  if (!opt.out.empty()) out.emplace(opt.out, "--out", inputs);
+  survey::Options so;
+  so.mus = mus;
+  so.step_mm = opt.step_mm;
+  so.threads = opt.jobs;
+  so.study = opt.wall.ToStudy();
+  so.study.pcf.pipeline = opt.pipeline;
+  so.study.pcf.schedule = opt.schedule;
+  so.study.pcf.tolerance_mm = opt.pcf_tolerance_mm;
+  const survey::Result r = survey::Survey(opt.files, robot, so);
+  // The import's warnings: the first ones, and how many more (--json lists every one).
+  constexpr size_t kShown = 20;
+  for (size_t i = 0; i < r.warnings.size() && i < kShown; ++i)
+    std::cerr << "pipeclimb: warning: " << r.warnings[i].ToString() << "\n";
+  if (r.warnings.size() > kShown)
+    std::cerr << "pipeclimb: ... and " << r.warnings.size() - kShown
+              << " more warnings about the plant's routes (survey --json lists every one)\n";
+  if (out)
+    out->Build([&](const std::string& tmp) {
+      {
+        files::AtomicFile f(tmp + "/survey.json");
+        JsonWriter w(f.out());
+        survey::WriteSurveyJson(w, r);
+        w.Flush();
+        f.out() << "\n";
+        f.Commit();
+      }
+      {
+        files::AtomicFile f(tmp + "/survey.csv");
+        survey::WriteSurveyCsv(f.out(), r);
+        f.Commit();
+      }
+      files::AtomicFile f(tmp + "/survey.txt");
+      survey::WriteSurveyText(f.out(), r);
+      f.Commit();
+    });
+  if (opt.json) {
+    JsonWriter w(std::cout);
+    survey::WriteSurveyJson(w, r);
+    w.Flush();
+    std::cout << "\n";
+  } else if (opt.csv) {
+    survey::WriteSurveyCsv(std::cout, r);
+  } else {
+    survey::WriteSurveyText(std::cout, r);
+  }
+  return r.components_covered == static_cast<int>(r.components.size()) ? kOk : kCheckFailed;
+}
+
+}  // namespace
+
+void SetupSurvey(CLI::App& app, Runner* run) {
+  auto opt = std::make_shared<SurveyOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "survey",
+      "A whole plant line (PCF files joined at shared end points): every open end as a launch "
+      "point, each route in and back out at every roll, coverage and the launch points that "
+      "cover the most; exit 0 all covered, 1 not");
+  sub->add_option("pcf", opt->files, "PCF files of the plant")->required();
+  sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
+  sub->add_option("--mu", opt->mu,
+                  "Orientations: \"all\" (default, 0..119 at 1°) or degrees, comma-separated");
+  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
+      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
+  sub->add_option("--step-mm", opt->step_mm,
+                  "Initial search spacing along each route, mm (default 5; results do not "
+                  "depend on it)")
+      ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
+  sub->add_option("--jobs", opt->jobs, "Threads (default 0: every core; the result is the same)")
+      ->check(Whole(0, 256));
+  sub->add_flag("--json", opt->json, "JSON (pipeclimb-survey/1)");
+  sub->add_flag("--csv", opt->csv, "CSV, one row per component");
+  sub->add_option("--out", opt->out,
+                  "Also write survey.json, survey.csv and survey.txt into this folder");
+  sub->add_option("--pipeline", opt->pipeline,
+                  "PIPELINE-REFERENCE to survey (default \"all\": every pipeline of every file)");
+  sub->add_option("--schedule", opt->schedule,
+                  "ASME B36.10M schedule for bores the files give no wall for")
+      ->capture_default_str();
+  sub->add_option("--pcf-tolerance-mm", opt->pcf_tolerance_mm,
+                  "End points closer than this are one joint (also across files), mm")
+      ->capture_default_str()
+      ->check(Decimal(0.001, 100, End::kClosed, End::kClosed, "mm"));
+  AddWallOptions(sub, &opt->wall);
+  sub->callback([opt, run] { *run = [opt] { return RunSurvey(*opt); }; });
+}
+
+}  // namespace pipeclimb::cli
