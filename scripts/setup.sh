@@ -25,6 +25,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# PIPECLIMB_BUILD_BENCH=OFF (CI) leaves out the benchmark programs, which only bench/ runs.
+cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DPIPECLIMB_BUILD_BENCH="${PIPECLIMB_BUILD_BENCH:-ON}" >/dev/null
 # CGAL translation units need ~1 GB each: two jobs on this 2-core machine.
 cmake --build "$build" -j2

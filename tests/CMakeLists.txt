@@ -27,6 +27,11 @@ target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_survey pc_s
 target_include_directories(pipeclimb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Under the sanitizers the tests' own files (assertions around calls into the libraries, which
+# keep their flags) are compiled unoptimised: they compile in about half the time.
+if(PIPECLIMB_SANITIZE)
+  target_compile_options(pipeclimb_tests PRIVATE -O0)
+endif()
 include(Catch)
 catch_discover_tests(pipeclimb_tests)
 add_subdirectory(cli)

@@ -16,3 +16,13 @@ target_compile_definitions(pipeclimb-pictures PRIVATE PIPECLIMB_VERSION="${PROJE
 target_link_libraries(pipeclimb-pictures PRIVATE pc_cli pc_render pc_report)
 # pipeclimb runs pipeclimb-pictures for render and report: build both whenever either is asked.
 add_dependencies(pipeclimb pipeclimb-pictures)
+# The command-line layer is glue: option parsing (CLI11, header-only, most of each file's compile
+# time) and calls into the layers below. It is compiled for compile speed, not run speed: -O1 in
+# the release build (measured: cli/check.cpp 9.5 -> 6.7 s), -O0 under the sanitizers (16 -> ~9 s).
+foreach(t pc_cli pipeclimb pipeclimb-pictures)
+  if(PIPECLIMB_SANITIZE)
+    target_compile_options(${t} PRIVATE -O0)
+  else()
+    target_compile_options(${t} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
+endforeach()
