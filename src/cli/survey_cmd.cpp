@@ -2,9 +2,9 @@
 // a plant line from each open end, in and back out, and the line's coverage
 // (pipeclimb-survey/1, docs/formats.md "survey"). Exit 0 when every component is covered, 1 when
 // some are not.
-#include <filesystem>
-#include <fstream>
+#include <array>
 #include <iostream>
+#include <sstream>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -56,34 +56,32 @@ int RunSurvey(const SurveyOptions& opt) {
   if (r.warnings.size() > kShown)
     std::cerr << "pipeclimb: ... and " << r.warnings.size() - kShown
               << " more warnings about the plant's routes (survey --json lists every one)\n";
-  if (out)
+  // Each encoding once: the folder's files are the bytes the command prints.
+  auto encode = [&](int which) {
+    std::ostringstream os;
+    if (which == 0) {
+      JsonWriter w(os);
+      survey::WriteSurveyJson(w, r);
+      w.Flush();
+      os << "\n";
+    } else if (which == 1) {
+      survey::WriteSurveyCsv(os, r);
+    } else {
+      survey::WriteSurveyText(os, r);
+    }
+    return os.str();
+  };
+  const int shown = opt.json ? 0 : opt.csv ? 1 : 2;
+  if (out) {
+    const std::array<std::string, 3> text = {encode(0), encode(1), encode(2)};
     out->Build([&](const std::string& tmp) {
-      {
-        files::AtomicFile f(tmp + "/survey.json");
-        JsonWriter w(f.out());
-        survey::WriteSurveyJson(w, r);
-        w.Flush();
-        f.out() << "\n";
-        f.Commit();
-      }
-      {
-        files::AtomicFile f(tmp + "/survey.csv");
-        survey::WriteSurveyCsv(f.out(), r);
-        f.Commit();
-      }
-      files::AtomicFile f(tmp + "/survey.txt");
-      survey::WriteSurveyText(f.out(), r);
-      f.Commit();
+      files::WriteFileAtomic(tmp + "/survey.json", text[0]);
+      files::WriteFileAtomic(tmp + "/survey.csv", text[1]);
+      files::WriteFileAtomic(tmp + "/survey.txt", text[2]);
     });
-  if (opt.json) {
-    JsonWriter w(std::cout);
-    survey::WriteSurveyJson(w, r);
-    w.Flush();
-    std::cout << "\n";
-  } else if (opt.csv) {
-    survey::WriteSurveyCsv(std::cout, r);
+    std::cout << text[shown];
   } else {
-    survey::WriteSurveyText(std::cout, r);
+    std::cout << encode(shown);
   }
   return r.components_covered == static_cast<int>(r.components.size()) ? kOk : kCheckFailed;
 }

@@ -1,6 +1,5 @@
 // The survey's record, pipeclimb-survey/1 (docs/formats.md, "survey"): JSON, CSV per component
 // and the planner's text summary.
-#include <cmath>
 #include <filesystem>
 #include <ostream>
 
@@ -11,16 +10,12 @@
 namespace pipeclimb::survey {
 namespace {
 
-double Round(double v, int d) {
-  const double k = std::pow(10.0, d);
-  return std::round(v * k) / k;
-}
-
 std::string Stem(const std::string& f) { return std::filesystem::path(f).filename().string(); }
 
 void WriteBand(JsonWriter& w, std::string_view key, const Band& b) {
   w.Key(key).BeginArray();
-  for (const auto& iv : b) w.BeginArray().Value(Round(iv[0], 2)).Value(Round(iv[1], 2)).EndArray();
+  for (const auto& iv : b)
+    w.BeginArray().Value(format::Round(iv[0], 2)).Value(format::Round(iv[1], 2)).EndArray();
   w.EndArray();
 }
 
@@ -43,14 +38,14 @@ void WriteVerdict(JsonWriter& w, std::string_view key, const std::optional<verdi
   w.BeginObject();
   w.Field("check", v->name());
   w.Field("index", v->index);
-  w.Field("margin", Round(v->margin, 4));
+  w.Field("margin", format::Round(v->margin, 4));
   w.Field("message", v->message);
   w.Key("module");
   if (v->module >= 0)
     w.Value(std::string(1, static_cast<char>('A' + v->module)));
   else
     w.Null();
-  w.Field("s_mm", Round(v->s_mm, 2)).Field("type", v->type).Field("unit", v->unit);
+  w.Field("s_mm", format::Round(v->s_mm, 2)).Field("type", v->type).Field("unit", v->unit);
   w.EndObject();
 }
 
@@ -77,7 +72,8 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
       w.EndObject();
     }
     w.EndArray();
-    w.Field("keyword", c.component.keyword).Field("length_mm", Round(c.component.length_mm, 2));
+    w.Field("keyword", c.component.keyword)
+        .Field("length_mm", format::Round(c.component.length_mm, 2));
     w.Field("line", c.component.line);
     w.EndObject();
   }
@@ -85,10 +81,10 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
   w.Key("coverage").BeginObject();
   w.Field("components_covered", r.components_covered)
       .Field("components_total", static_cast<int>(r.components.size()))
-      .Field("covered_length_mm", Round(r.covered_length_mm, 1))
+      .Field("covered_length_mm", format::Round(r.covered_length_mm, 1))
       .Field("length_fraction",
-             Round(r.total_length_mm > 0 ? r.covered_length_mm / r.total_length_mm : 0, 4))
-      .Field("total_length_mm", Round(r.total_length_mm, 1));
+             format::Round(r.total_length_mm > 0 ? r.covered_length_mm / r.total_length_mm : 0, 4))
+      .Field("total_length_mm", format::Round(r.total_length_mm, 1));
   w.EndObject();
   w.Key("files").BeginArray();
   for (const auto& f : r.files) w.Value(f);
@@ -99,10 +95,10 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
     const LaunchPoint& lp = r.launch_points[e];
     w.BeginObject();
     w.Field("component", lp.end.component).Field("file", lp.end.file);
-    w.Field("id", static_cast<int>(e + 1)).Field("id_mm", Round(lp.id_mm, 3));
+    w.Field("id", static_cast<int>(e + 1)).Field("id_mm", format::Round(lp.id_mm, 3));
     w.Field("line", lp.end.line).Field("nominal_bore", lp.end.bore).Field("pipe", lp.pipe);
-    w.Vec3("point_mm", Round(lp.end.point_mm.x(), 3), Round(lp.end.point_mm.y(), 3),
-           Round(lp.end.point_mm.z(), 3));
+    w.Vec3("point_mm", format::Round(lp.end.point_mm.x(), 3), format::Round(lp.end.point_mm.y(), 3),
+           format::Round(lp.end.point_mm.z(), 3));
     w.Key("route");
     if (lp.route >= 0)
       w.Value(lp.route + 1);
@@ -119,8 +115,8 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
   w.Key("recommended_launch_points").BeginArray();
   for (const Pick& p : r.recommended) {
     w.BeginObject();
-    w.Field("adds_mm", Round(p.adds_mm, 1))
-        .Field("covered_fraction", Round(p.covered_fraction, 4))
+    w.Field("adds_mm", format::Round(p.adds_mm, 1))
+        .Field("covered_fraction", format::Round(p.covered_fraction, 4))
         .Field("launch_point", p.launch + 1)
         .Field("mu_deg", p.mu_deg);
     w.EndObject();
@@ -135,21 +131,23 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
     for (const auto& rc : rt.path) {
       const pcf::PlantComponent& c = r.components[rc.component].component;
       w.BeginObject().Field("file", c.file).Field("line", c.line);
-      w.Field("s0_mm", Round(rc.s0_mm, 2)).Field("s1_mm", Round(rc.s1_mm, 2)).EndObject();
+      w.Field("s0_mm", format::Round(rc.s0_mm, 2))
+          .Field("s1_mm", format::Round(rc.s1_mm, 2))
+          .EndObject();
     }
     w.EndArray();
     w.Field("direction", "into the line from the launch point");
-    w.Field("end_s_mm", Round(rt.end_s_mm, 2)).Field("ends", rt.ends);
-    w.Field("from", rt.from + 1).Field("length_mm", Round(rt.length_mm, 2));
+    w.Field("end_s_mm", format::Round(rt.end_s_mm, 2)).Field("ends", rt.ends);
+    w.Field("from", rt.from + 1).Field("length_mm", format::Round(rt.length_mm, 2));
     w.Key("orientations").BeginArray();
     for (const Drive& d : rt.drives) {
       w.BeginObject();
       WriteVerdict(w, "back_failure", d.back_failure);
-      w.Field("back_mu_deg", Round(d.back_mu_deg, 4))
-          .Field("back_reach_mm", Round(d.back_reach_mm, 2));
+      w.Field("back_mu_deg", format::Round(d.back_mu_deg, 4))
+          .Field("back_reach_mm", format::Round(d.back_reach_mm, 2));
       w.Field("complete", d.complete);
       WriteVerdict(w, "first_failure", d.first_failure);
-      w.Field("mu_deg", d.mu_deg).Field("reach_mm", Round(d.reach_mm, 2));
+      w.Field("mu_deg", d.mu_deg).Field("reach_mm", format::Round(d.reach_mm, 2));
       w.Field("retrievable", d.retrievable).Field("returns", d.returns);
       w.EndObject();
     }
@@ -166,7 +164,7 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
     w.Field("retrievable", n == static_cast<int>(rt.drives.size()));
     w.Field("retrievable_orientations", n);
     WriteBand(w, "round_trip_band_deg", rt.round_trip_band_deg);
-    w.Field("start_s_mm", Round(rt.start_s_mm, 2));
+    w.Field("start_s_mm", format::Round(rt.start_s_mm, 2));
     w.Key("to");
     if (rt.to >= 0)
       w.Value(rt.to + 1);
@@ -235,7 +233,6 @@ void WriteSurveyText(std::ostream& os, const Result& r) {
   t.Print(os);
   // Blocking spots: each route's first failure at its farthest-reaching roll.
   os << "\nWhere the robot stops (each route at the roll that gets farthest):\n";
-  bool any = false;
   for (const Route& rt : r.routes) {
     const Drive* best = nullptr;
     for (const Drive& d : rt.drives)
@@ -244,7 +241,6 @@ void WriteSurveyText(std::ostream& os, const Result& r) {
     if (best->complete) {
       os << "  L" << rt.from + 1 << ": reaches the end (" << rt.ends << ")";
     } else if (best->first_failure) {
-      any = true;
       os << "  L" << rt.from + 1 << ": " << best->first_failure->name() << " fails at s "
          << format::Fixed(best->first_failure->s_mm, 0) << " mm (roll "
          << format::Fixed(best->mu_deg, 1) << "°): " << best->first_failure->message;
@@ -254,7 +250,6 @@ void WriteSurveyText(std::ostream& os, const Result& r) {
     if (lost) os << "; NOT retrievable at " << lost << " of " << rt.drives.size() << " rolls";
     os << "\n";
   }
-  (void)any;
   int uncovered = 0;
   for (const Cover& c : r.components) uncovered += !c.covered;
   if (uncovered) {

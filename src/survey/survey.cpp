@@ -6,7 +6,6 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <map>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -236,21 +235,15 @@ Result Survey(const std::vector<std::string>& files, const robot::Robot& robot,
         // It cannot start: it never goes in.
         d.retrievable = true;
         d.back_reach_mm = r.start_s_mm;
-        d.returns = false;
         return;
       }
       // From the last pose that held (just before the first failing one) back to the start.
       // The pose the robot is in where it stopped, in the reversed route's frame: the first
       // guess of the drive back, so that it follows the equilibrium the robot is on.
       std::optional<mechanics::BodyDof> guess;
-      if (!o.complete) {
-        const verdicts::Traversal ft =
-            verdicts::Traverse(fr, robot, fwd.solver(), o.mu_deg, options.step_mm);
-        poses[i] += ft.poses;
-        if (ft.failure_pose && ft.failure_pose->balanced)
-          guess = ToReversed(ft.failure_pose->dof, fr.At(ft.reach_s).f,
-                             br.At(std::max(lr - ft.reach_s, back_start)).f);
-      }
+      if (o.failure_dof)
+        guess = ToReversed(*o.failure_dof, fr.At(o.reach_mm).f,
+                           br.At(std::max(lr - o.reach_mm, back_start)).f);
       // Where the stop is at an edge (a roller at a rim) the first pose of the drive back may
       // not be found there: then it starts 1 mm, then 5 mm further back, at poses the robot held
       // on its way in (docs/model.md §10).

@@ -297,6 +297,7 @@ Orientation Report(const network::Route& route, const robot::Robot& robot, const
     if (failed_here) {
       v = MakeVerdict(route, robot, c, t.mu_deg, *t.failure_pose, t.failure_margins);
       o.first_failure = v;
+      if (t.failure_pose->balanced) o.failure_dof = t.failure_pose->dof;
     } else if (c == CheckKind::kBranch && turn_unreached) {
       v = unreached(c, "not reached: the robot stops at s = " + format::Fixed(t.reach_s, 2) +
                            " mm, before the turn into a tee's branch");

@@ -98,7 +98,10 @@ struct Orientation {
   double reach_mm = 0;    ///< body-centre arc length where it stops (the route's end if it passes)
   bool complete = false;  ///< got to the end
   std::optional<Verdict> first_failure;  ///< the check, where, its margin there and why
-  std::vector<Verdict> checks;           ///< worst place of each, over the part reached
+  /// The body's pose at the first failure, when it is an equilibrium (where the robot stopped:
+  /// a survey's drive back starts from it).
+  std::optional<mechanics::BodyDof> failure_dof;
+  std::vector<Verdict> checks;  ///< worst place of each, over the part reached
   /// The smallest margin over its scale among fit, stroke, tilt, chassis and traction, over the
   /// part reached (what the recommendation maximises).
   double min_normalised = 0;
