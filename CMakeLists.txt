@@ -29,6 +29,13 @@ if(PIPECLIMB_SANITIZE OR PIPECLIMB_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(PIPECLIMB_SANITIZE)
+  # Executables not position-independent: an instrumented PIE carries ~1.7 million relative
+  # relocations (ASan's global descriptors) that the loader applies at every start. Measured:
+  # `pipeclimb --version` under ASan 0.37 s as PIE, 0.16 s with -no-pie; the CLI suites start
+  # several hundred processes.
+  add_link_options(-no-pie)
+endif()
 
 if(PIPECLIMB_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
