@@ -149,10 +149,10 @@ def main():
         line = os.path.join(tmp, "plant-line.pcf")
         subprocess.run([sys.executable, str(ROOT / "tests/pcf/make_plants.py"), "--bench-line", line],
                        check=True, stderr=subprocess.DEVNULL)
-        secs, mb = timed([cli, "survey", line, "--sweep", "30"])
-        row("survey, plant line", "277 components, 486 m, 6 open ends (`make_plants.py --bench-line`), "
-            "`survey --sweep 30` (4 rolls; the target is for all 120), both cores", secs, 20.0,
-            ", %.0f MB" % mb)
+        secs, mb = timed([cli, "survey", line])
+        row("survey, plant line", "277 components, 486 m end to end (498 m with the branches), 6 open "
+            "ends (`make_plants.py --bench-line`), `survey` at all 120 rolls there and back, both cores",
+            secs, 20.0, ", %.0f MB" % mb)
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="pipeclimb-bench."))
     try:
         secs, _ = timed([cli, "render", paper, "--mu", "30", "--frames", "24", "--size", "1280x720",

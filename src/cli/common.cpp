@@ -61,8 +61,8 @@ study::Options WallOptions::ToStudy() const {
 
 void AddWallOptions(CLI::App* sub, WallOptions* opt) {
   sub->add_option("--wall", opt->wall,
-                  "Wall distances: auto (analytic for every fitting with a closed form; the bore "
-                  "mesh for the rest) or mesh (the bore mesh everywhere)")
+                  "Wall distances: auto (closed forms for every fitting) or mesh (the CGAL bore "
+                  "mesh everywhere, the independent check)")
       ->check(CLI::IsMember({"auto", "mesh"}));
   sub->add_option("--tolerance-mm", opt->tolerance_mm, "Bore mesh tessellation tolerance, mm")
       ->check(Decimal(0.001, 50, End::kClosed, End::kClosed, "mm"));

@@ -1,5 +1,6 @@
 #include "mechanics/wall.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -195,10 +196,6 @@ WallModel::WallModel(const network::Route& route, const geometry::Bore* bore, Wa
   PC_DEMAND(!NeedsMesh(route, mode) || bore, "a bore mesh for a route that needs one");
 }
 
-bool WallModel::IsAnalytic(const network::Fitting& f) {
-  return !f.IntoBranch();  // every fitting but a tee followed into its branch
-}
-
 namespace {
 Frustum FrustumOf(const network::Fitting& f, const Segment& seg) {
   // Centres move along seg.dir while the sections stay normal to the pipe axis f0.t.
@@ -214,11 +211,55 @@ Frustum FrustumOf(const network::Fitting& f, const Segment& seg) {
 }  // namespace
 
 bool WallModel::NeedsMesh(const network::Route& route, WallMode mode) {
-  if (mode == WallMode::kMesh) return true;
-  for (const auto& f : route.network().fittings)
-    if (!IsAnalytic(f)) return true;
-  return false;
+  (void)route;  // every fitting has an analytic wall
+  return mode == WallMode::kMesh;
 }
+
+namespace {
+// A tee followed into its branch: the run from the inlet p0 through the centre to its dead end
+// (2C along the run, an opening: the line goes on there off the route) and the branch stub from
+// the centre to the outlet (M, where the route goes on). The union of two convex pieces.
+struct BranchTee {
+  Vec3 p0, run, c, branch;
+  double run_len, r_run, M, r_b;
+};
+
+BranchTee BranchTeeOf(const network::Fitting& f, const network::FittingGeom& g, double r_run) {
+  const network::Tee& tee = *f.get<network::Tee>();
+  return {g.tee_center - tee.center_to_end_mm * g.run_dir,
+          g.run_dir,
+          g.tee_center,
+          g.branch_dir,
+          2 * tee.center_to_end_mm,
+          r_run,
+          tee.outlet_mm,
+          tee.branch.bore_radius_mm()};
+}
+
+// Distance from q to a cylinder's lateral wall between heights h0 and h1 along unit w from o,
+// radius r, in q's meridian plane.
+double MeridianDistance(const Vec3& q, const Vec3& o, const Vec3& w, double h0, double h1,
+                        double r) {
+  const Vec3 v = q - o;
+  const double h = v.dot(w), rho = (v - h * w).norm();
+  return std::hypot(h - std::clamp(h, h0, std::max(h0, h1)), rho - r);
+}
+
+// Lower bound of the distance from q to the tee's wall: the larger of the distances to the
+// lateral walls of the pieces q is in (each exact inside its piece; the union's wall is no nearer).
+double BranchTeeClearance(const BranchTee& T, const Vec3& q) {
+  double best = -kInf;
+  auto piece = [&](const Vec3& o, const Vec3& w, double len, double r) {
+    const Vec3 v = q - o;
+    const double h = v.dot(w);
+    const double core = (v - std::clamp(h, 0.0, len) * w).norm();
+    best = std::max(best, r - core);
+  };
+  piece(T.p0, T.run, T.run_len, T.r_run);
+  piece(T.c, T.branch, T.M, T.r_b);
+  return best;
+}
+}  // namespace
 
 double WallModel::MeshRay(int fitting, const Vec3& a, const Vec3& u) const {
   auto hit = bore_->RayNear(a, u, fitting);
@@ -227,7 +268,6 @@ double WallModel::MeshRay(int fitting, const Vec3& a, const Vec3& u) const {
 
 double WallModel::AnalyticRay(int i, const Vec3& a, const Vec3& u, int hops) const {
   const network::Fitting& f = route_.network().fittings[i];
-  if (!IsAnalytic(f)) return MeshRay(i, a, u);
   const network::FittingGeom& g = route_.fittings()[i];
   const Segment& seg = route_.segments()[g.first_segment];
   const int n = static_cast<int>(route_.fittings().size());
@@ -262,6 +302,39 @@ double WallModel::AnalyticRay(int i, const Vec3& a, const Vec3& u, int hops) con
       }
     }
     if (!std::isfinite(lam)) return lam;
+  } else if (f.IntoBranch()) {
+    // The ray's intervals in the run (open towards the inlet: a ray from the fitting before comes
+    // on along it) and in the branch stub (open beyond the outlet likewise); the exit is the end
+    // of the union's interval that holds the ray's start. Out through the run's dead end is an
+    // opening (+inf), as on the mesh; beyond the inlet or the outlet the fitting there goes on.
+    const BranchTee T = BranchTeeOf(f, g, seg.r0);
+    constexpr double kOpen = 1e9;  // mm: an end that the next fitting continues
+    double r0, r1, b0, b1;
+    bool end_r, end_b;
+    const bool in_r = FiniteCylinderInterval(a, u, T.p0 - kOpen * T.run, T.run, kOpen + T.run_len,
+                                             T.r_run, &r0, &r1, &end_r);
+    const bool in_b =
+        FiniteCylinderInterval(a, u, T.c, T.branch, T.M + kOpen, T.r_b, &b0, &b1, &end_b);
+    const double eps = 1e-9;
+    int piece = 0;  // 1 run, 2 branch
+    if (in_r && r0 <= eps && r1 > 0) piece = 1, lam = r1;
+    if (in_b && b0 <= eps && b1 > 0 && (piece == 0 || b1 > lam)) piece = 2, lam = b1;
+    if (piece == 0) return 0;      // outside the bore (rounding at its wall)
+    for (int k = 0; k < 2; ++k) {  // two convex pieces: at most one hand-over each way
+      if (piece == 1 && in_b && b0 <= lam + eps && b1 > lam) {
+        piece = 2, lam = b1;
+      } else if (piece == 2 && in_r && r0 <= lam + eps && r1 > lam) {
+        piece = 1, lam = r1;
+      }
+    }
+    const Vec3 q = a + lam * u;
+    if (piece == 1) {
+      const double h = (q - T.p0).dot(T.run);
+      if (h > T.run_len - eps) return kInf;  // out through the dead end
+      if (h < -eps) next = i - 1;
+    } else if ((q - T.c).dot(T.branch) > T.M + eps) {
+      next = i + 1;
+    }
   } else if (seg.kind == Segment::Kind::kLine) {
     lam = CylinderExit(a, u, seg.p0, seg.f0.t, seg.r0);
     if (!std::isfinite(lam)) return lam;
@@ -324,8 +397,13 @@ double WallModel::Clearance(const Vec3& q, double s) const {
     for (int i = first; i <= last; ++i) {
       const network::Fitting& f = route_.network().fittings[i];
       const Segment& sg = route_.segments()[route_.fittings()[i].first_segment];
-      if (!IsAnalytic(f)) {
-        if (bore_) d = std::min(d, bore_->DistanceNear(q, i));
+      if (f.IntoBranch()) {
+        // The run's wall and the branch's from where it leaves the run's (meridian distances;
+        // the run's hole only moves the wall away).
+        const BranchTee T = BranchTeeOf(f, route_.fittings()[i], sg.r0);
+        const double base = std::sqrt(std::max(0.0, T.r_run * T.r_run - T.r_b * T.r_b));
+        d = std::min({d, MeridianDistance(q, T.p0, T.run, 0, T.run_len, T.r_run),
+                      MeridianDistance(q, T.c, T.branch, base, T.M, T.r_b)});
         continue;
       }
       if (sg.kind == Segment::Kind::kArc) {
@@ -382,13 +460,12 @@ double WallModel::Clearance(const Vec3& q, double s) const {
   }
   for (int i = first; i <= last; ++i) {
     const network::Fitting& f = route_.network().fittings[i];
-    if (!IsAnalytic(f)) {
-      if (!bore_) continue;
-      best = std::max(best, bore_->DistanceNear(q, i));
-      continue;
-    }
     const network::FittingGeom& gi = route_.fittings()[i];
     const Segment& sg = route_.segments()[gi.first_segment];
+    if (f.IntoBranch()) {
+      best = std::max(best, BranchTeeClearance(BranchTeeOf(f, gi, sg.r0), q));
+      continue;
+    }
     double core;
     if (sg.kind == Segment::Kind::kLine) {
       double h = std::clamp((q - sg.p0).dot(sg.f0.t), 0.0, sg.length);

@@ -1,9 +1,10 @@
 // Wall distances for the suspension model (docs/model.md §6): from a point on the robot's axis
 // along a module direction to the bore, and from a chassis point to the nearest wall.
 //
-// Two ways: analytic for cylinders (pipes) and tori (elbows, bends), exact to rounding; and ray
-// casts on the CGAL bore mesh (every fitting: reducers, tees, caps). kAuto takes the analytic way
-// where the fitting allows it and the mesh elsewhere; kMesh forces the mesh everywhere. Units: mm.
+// Two ways: analytic for every fitting (cylinders, tori, frusta, the cap's head, a tee as the
+// union of its run's and its branch's cylinders), exact to rounding; and ray casts on the CGAL
+// bore mesh. kAuto is the analytic way; kMesh the mesh everywhere (`--wall mesh`, and the tests'
+// independent check of the analytic walls). Units: mm.
 #pragma once
 
 #include <cmath>
@@ -23,8 +24,6 @@ class WallModel {
   /// `bore` may be null when every fitting is analytic and the mode is kAuto.
   WallModel(const network::Route& route, const geometry::Bore* bore, WallMode mode);
 
-  /// Does fitting i have an analytic wall (a pipe, elbow or bend)?
-  static bool IsAnalytic(const network::Fitting& f);
   /// Does the route need the mesh in this mode?
   static bool NeedsMesh(const network::Route& route, WallMode mode);
   /// Does this model query the mesh (so it must stay on one thread)?

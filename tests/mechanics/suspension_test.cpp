@@ -328,6 +328,103 @@ double IndependentRay(const Route& route, const Vec3& a, const Vec3& u) {
 }
 }  // namespace
 
+TEST_CASE("Analytic tees followed into their branch agree with the mesh", "[analysis][wall]") {
+  // An equal tee and a reducing tee (NPS 10 -> 6), each followed into its branch: the run goes on
+  // past the centre to its dead end (an opening), the route turns up the branch stub.
+  Route route = pipeclimb::testing::BuildRoute(pipeclimb::testing::NetworkJson(R"([
+    {"type": "pipe", "length_mm": 600},
+    {"type": "tee", "branch_toward": "+y", "follow": "branch"},
+    {"type": "pipe", "length_mm": 600},
+    {"type": "tee", "branch_toward": [1, 0, 1], "follow": "branch",
+     "branch": {"nps": "6", "schedule": "40"}},
+    {"type": "pipe", "length_mm": 500}])"));
+  const double tol = 0.2;
+  geometry::Bore bore(route, {tol});
+  REQUIRE_FALSE(WallModel::NeedsMesh(route, WallMode::kAuto));
+  WallModel analytic(route, nullptr, WallMode::kAuto);
+  WallModel mesh(route, &bore, WallMode::kMesh);
+  int n = 0, near_rim = 0, bad = 0, openings = 0, into_branch = 0, clear_checked = 0;
+  double worst = 0;
+  for (double s = 100; s < route.length() - 100; s += 11.3) {
+    network::Pose pose = route.At(s);
+    for (int k = 0; k < 24; ++k) {
+      const double a = 2 * M_PI * k / 24 + 0.1;
+      for (double tilt : {0.0, 0.35, -0.35}) {
+        const Vec3 dir =
+            (std::cos(a) * pose.f.e1 + std::sin(a) * pose.f.e2 + tilt * pose.f.t).normalized();
+        const Vec3 from = pose.p + 2.0 * pose.f.e2;
+        const double da = analytic.Ray(from, dir, s), dm = mesh.Ray(from, dir, s);
+        // The mesh's ray query looks at the fittings next to s only: rays that go further (up
+        // a branch and on) are not compared. A module reaches less than 200 mm.
+        if (std::min(da, dm) > 400) {
+          if (!std::isfinite(da)) ++openings;
+          continue;
+        }
+        ++n;
+        // The wall normal at the hit, from the axis of the tube it lies on; near the rim of a
+        // branch opening the mesh's chords and the exact intersection curve differ: apart.
+        Vec3 normal = Vec3::Zero();
+        bool rim = false;
+        if (std::isfinite(da)) {
+          const Vec3 hit = from + da * dir;
+          for (const auto& g : route.fittings()) {
+            const network::Tee* tee = route.network().fittings[g.index].get<network::Tee>();
+            if (!tee) continue;
+            const Vec3 v = hit - g.tee_center;
+            const double along = v.dot(g.branch_dir), run_h = v.dot(g.run_dir);
+            const Vec3 rb = v - along * g.branch_dir, rr = v - run_h * g.run_dir;
+            const double r_run = route.joints()[g.index].bore_radius;
+            const double r_b = tee->branch.bore_radius_mm();
+            if (std::abs(rb.norm() - r_b) < 0.5 && along > 0) normal = rb.normalized();
+            // (The pipe before a tee is coaxial with its run, the pipe after with its branch.)
+            if (std::abs(rr.norm() - r_run) < 0.5 && run_h <= tee->center_to_end_mm &&
+                (along < 0.5 * r_run || std::abs(rb.norm() - r_b) > 0.5))
+              normal = rr.normalized();
+            if (std::abs(rb.norm() - r_b) < 3 && std::abs(rr.norm() - r_run) < 3) rim = true;
+          }
+          if (normal.isZero()) {
+            network::Pose hp = route.At(std::clamp(s, 0.0, route.length()));
+            const Vec3 v = hit - hp.p;
+            normal = (v - v.dot(hp.f.t) * hp.f.t).normalized();
+          }
+          for (const auto& g : route.fittings())
+            if (route.network().fittings[g.index].IntoBranch() &&
+                (hit - g.tee_center).dot(g.branch_dir) > route.joints()[g.index].bore_radius)
+              ++into_branch;
+        }
+        const double allowed = tol / std::max(std::abs(normal.dot(dir)), 0.05);
+        if (std::isfinite(da) != std::isfinite(dm) ||
+            (std::isfinite(da) && std::abs(da - dm) > allowed)) {
+          if (rim) {
+            ++near_rim;
+          } else {
+            ++bad;
+            worst = std::max(
+                worst, std::isfinite(da) && std::isfinite(dm) ? std::abs(da - dm) / allowed : 1e9);
+            WARN("ray s " << s << " angle " << a << " tilt " << tilt << ": analytic " << da
+                          << " mesh " << dm << " allowed " << allowed);
+          }
+        }
+        // Clearance is asked near s: points half-way along the rays that stay there.
+        if (!std::isfinite(da) || da > 250) continue;
+        const Vec3 q = from + 0.5 * da * dir;
+        const double ca = analytic.Clearance(q, s), cm = mesh.Clearance(q, s);
+        INFO("clearance at s " << s << " angle " << a << " tilt " << tilt);
+        CHECK(ca <= cm + tol);  // never more clearance than there is
+        CHECK(ca > -tol);       // the point is inside
+        ++clear_checked;
+      }
+    }
+  }
+  CHECK(bad == 0);
+  CHECK(worst <= 1.0);
+  CHECK(near_rim < n / 50);
+  CHECK(n > 10000);
+  CHECK(openings > 50);      // out through a run's dead end
+  CHECK(into_branch > 200);  // walls met up a branch
+  CHECK(clear_checked > 5000);
+}
+
 TEST_CASE("A linkage on its extension stop: the wall gets the spring force less the stop's",
           "[analysis]") {
   // Only the rear roller (x = -75) meets a wall 138 mm out; the others face openings. By hand:
