@@ -4,6 +4,12 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
+
+namespace pipeclimb::survey {
+struct Result;
+}
 
 namespace pipeclimb::cli {
 
@@ -29,6 +35,12 @@ void SetupReport(CLI::App& app, Runner* run);
 /// Returns only on failure (exit code 3, with the reason on stderr).
 int RunPictures(int argc, char** argv);
 void SetupImport(CLI::App& app, Runner* run);
-void SetupSurvey(CLI::App& app, Runner* run);
+/// Draws a survey's pictures into a folder and returns the files written (pipeclimb-pictures
+/// passes render's; pipeclimb forwards `survey --out`, which draws, to it).
+using SurveyPictures =
+    std::function<std::vector<std::string>(const survey::Result&, const std::string& dir)>;
+void SetupSurvey(CLI::App& app, Runner* run, SurveyPictures pictures = {});
+/// Does this `survey` command line ask for pictures (--out)?
+bool SurveyDraws(int argc, char** argv);
 
 }  // namespace pipeclimb::cli

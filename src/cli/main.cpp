@@ -4,6 +4,9 @@
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "core/files.h"
+#ifdef PIPECLIMB_PICTURES
+#include "render/render.h"
+#endif
 
 #ifndef PIPECLIMB_VERSION
 #define PIPECLIMB_VERSION "unknown"
@@ -13,7 +16,9 @@ int main(int argc, char** argv) {
   using namespace pipeclimb::cli;
 #ifndef PIPECLIMB_PICTURES
   // The commands that draw run in pipeclimb-pictures (commands.h).
-  if (argc >= 2 && (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "report"))
+  if (argc >= 2 &&
+      (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "report" ||
+       (std::string_view(argv[1]) == "survey" && SurveyDraws(argc, argv))))
     return RunPictures(argc, argv);
 #endif
   // Before any thread starts: SIGINT/SIGTERM/SIGHUP remove temporary outputs, then exit.
@@ -41,7 +46,14 @@ int main(int argc, char** argv) {
   app.add_subcommand("report", kReportHelp)->allow_extras();
 #endif
   SetupImport(app, &run);
+#ifdef PIPECLIMB_PICTURES
+  SetupSurvey(app, &run, [](const pipeclimb::survey::Result& r, const std::string& dir) {
+    pipeclimb::render::WriteSurveyOverview(r, dir + "/overview.png");
+    return std::vector<std::string>{"overview.png"};
+  });
+#else
   SetupSurvey(app, &run);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -5,6 +5,7 @@
 #include <array>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 
 #include "cli/commands.h"
 #include "cli/common.h"
@@ -30,7 +31,7 @@ struct SurveyOptions {
   WallOptions wall;
 };
 
-int RunSurvey(const SurveyOptions& opt) {
+int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
   if (opt.json && opt.csv)
     throw InputError("command line", {}, "--json", "--json and --csv cannot both be given");
   const std::vector<double> mus =
@@ -78,6 +79,8 @@ int RunSurvey(const SurveyOptions& opt) {
       files::WriteFileAtomic(tmp + "/survey.json", text[0]);
       files::WriteFileAtomic(tmp + "/survey.csv", text[1]);
       files::WriteFileAtomic(tmp + "/survey.txt", text[2]);
+      PC_DEMAND(static_cast<bool>(pictures), "survey --out runs in pipeclimb-pictures");
+      pictures(r, tmp);
     });
     std::cout << text[shown];
   } else {
@@ -88,7 +91,16 @@ int RunSurvey(const SurveyOptions& opt) {
 
 }  // namespace
 
-void SetupSurvey(CLI::App& app, Runner* run) {
+bool SurveyDraws(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--") return false;  // positionals only from here
+    if (a == "--out" || a.substr(0, 6) == "--out=") return true;
+  }
+  return false;
+}
+
+void SetupSurvey(CLI::App& app, Runner* run, SurveyPictures pictures) {
   auto opt = std::make_shared<SurveyOptions>();
   CLI::App* sub = app.add_subcommand(
       "survey",
@@ -110,7 +122,9 @@ void SetupSurvey(CLI::App& app, Runner* run) {
   sub->add_flag("--json", opt->json, "JSON (pipeclimb-survey/1)");
   sub->add_flag("--csv", opt->csv, "CSV, one row per component");
   sub->add_option("--out", opt->out,
-                  "Also write survey.json, survey.csv and survey.txt into this folder");
+                  "Also write survey.json, survey.csv, survey.txt and overview.png (the line in "
+                  "3-D coloured by coverage, launch points and where each route stops) into "
+                  "this folder");
   sub->add_option("--pipeline", opt->pipeline,
                   "PIPELINE-REFERENCE to survey (default \"all\": every pipeline of every file)");
   sub->add_option("--schedule", opt->schedule,
@@ -121,7 +135,8 @@ void SetupSurvey(CLI::App& app, Runner* run) {
       ->capture_default_str()
       ->check(Decimal(0.001, 100, End::kClosed, End::kClosed, "mm"));
   AddWallOptions(sub, &opt->wall);
-  sub->callback([opt, run] { *run = [opt] { return RunSurvey(*opt); }; });
+  sub->callback(
+      [opt, run, pictures] { *run = [opt, pictures] { return RunSurvey(*opt, pictures); }; });
 }
 
 }  // namespace pipeclimb::cli

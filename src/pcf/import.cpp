@@ -40,6 +40,50 @@ double DistanceToRoute(const Route& route, const Vec3& q) {
   return best;
 }
 
+// A component's centre line for pictures (PlantComponent::lines_mm).
+std::vector<std::vector<Vec3>> CentreLines(const Component& c) {
+  std::vector<std::vector<Vec3>> lines;
+  if (c.ports.empty()) return lines;
+  const int ends = std::min<int>(c.end_count, static_cast<int>(c.ports.size()));
+  if (ends >= 2 && c.centre && c.role == Role::kCorner) {
+    // The circular arc from end to end whose tangents meet at the CENTRE-POINT m: its centre on
+    // the corner's bisector, radius T / tan(phi / 2) for the tangent length T and the angle phi
+    // between the two tangents at m.
+    const Vec3 &a = c.ports[0].p, &m = *c.centre, &b = c.ports[1].p;
+    const double ta = (a - m).norm(), tb = (b - m).norm();
+    const Vec3 u = ta > 0 ? Vec3((a - m) / ta) : Vec3::Zero(),
+               v = tb > 0 ? Vec3((b - m) / tb) : Vec3::Zero();
+    const Vec3 w = u + v;
+    const double phi = std::acos(std::clamp(u.dot(v), -1.0, 1.0));
+    if (ta > 0 && tb > 0 && w.norm() > 1e-9 && phi > 1e-6) {
+      const double T = 0.5 * (ta + tb), R = T / std::tan(0.5 * phi);
+      const Vec3 centre = m + (T / std::sin(0.5 * phi)) * w.normalized();
+      const Vec3 ea = (m + T * u - centre).normalized(), eb = (m + T * v - centre).normalized();
+      const double turn = std::acos(std::clamp(ea.dot(eb), -1.0, 1.0));
+      const Vec3 perp = (eb - ea.dot(eb) * ea).normalized();
+      std::vector<Vec3> arc = {a};
+      for (int k = 1; k < 12; ++k) {
+        const double t = turn * k / 12.0;
+        arc.push_back(centre + R * (std::cos(t) * ea + std::sin(t) * perp));
+      }
+      arc.push_back(b);
+      lines.push_back(std::move(arc));
+    } else {
+      lines.push_back({a, m, b});
+    }
+  } else if (ends >= 2) {
+    lines.push_back({c.ports[0].p, c.ports[1].p});
+  }
+  // Branches (a tee's, an olet's) from the centre, or from the run's middle.
+  const Vec3 from = c.centre    ? *c.centre
+                    : ends >= 2 ? Vec3(0.5 * (c.ports[0].p + c.ports[1].p))
+                                : c.ports[0].p;
+  for (size_t k = static_cast<size_t>(std::max(ends, 0)); k < c.ports.size(); ++k)
+    lines.push_back({from, c.ports[k].p});
+  if (lines.empty() && c.centre) lines.push_back({c.ports[0].p, *c.centre});
+  return lines;
+}
+
 class Importer {
  public:
   Importer(const std::string& file, const Options& opt) {
@@ -257,7 +301,11 @@ class Importer {
       double len = 0;
       if (c.ports.size() >= 2) len = ctx_.StepLength({ci, 0, 1});
       plant_index[ci] = static_cast<int>(out.plant.size());
-      out.plant.push_back({ctx_.FileOf(c.line), ctx_.LocalLine(c.line), c.keyword, len});
+      out.plant.push_back({ctx_.FileOf(c.line), ctx_.LocalLine(c.line), c.keyword, len,
+                           c.ports.empty()         ? 0.0
+                           : ctx_.parsed.bore_inch ? 25.4 * c.ports[0].bore
+                                                   : c.ports[0].bore,
+                           CentreLines(c)});
     }
     const int start_global = ctx_.C(path.front().comp).line;
     const int end_global = ctx_.C(path.back().comp).line;

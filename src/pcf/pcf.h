@@ -94,6 +94,10 @@ struct PlantComponent {
   int line = 0;
   std::string keyword;
   double length_mm = 0;  ///< along its centre line (through its CENTRE-POINT for a corner or tee)
+  double bore_mm = 0;    ///< nominal bore of its first end, mm (0: the file gives none)
+  /// Its centre line, mm, for pictures: the run (a corner as the quadratic Bézier arc whose
+  /// control point is its CENTRE-POINT), then each branch from the CENTRE-POINT.
+  std::vector<std::vector<Vec3>> lines_mm;
 };
 
 /// A component the route passes through and where, in route arc length (the walk's lengths scaled

@@ -4,6 +4,6 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio freetype)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 pipeclimb_library(render SOURCES chart.cpp frames.cpp network_charts.cpp scene.cpp
-  DEPS core network geometry robot kinematics mechanics dynamics verdicts study
+  DEPS core network geometry robot kinematics mechanics dynamics verdicts study survey
   PRIVATE_LIBS ${OpenCV_LIBS} ${OSMESA_LIBRARY})
 target_include_directories(pc_render PRIVATE ${OpenCV_INCLUDE_DIRS})

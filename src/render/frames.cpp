@@ -4,6 +4,7 @@
 #include <GL/osmesa.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -151,6 +152,12 @@ class Gl {
   Eigen::Matrix4d proj_, view_;
   double near_ = 1, far_ = 1e5;
 };
+
+// One OSMesa context at a time in the process: every drawing here takes this lock.
+std::mutex& GlMutex() {
+  static std::mutex m;
+  return m;
+}
 
 Mesh3 BoreMesh(const geometry::Bore& bore, bool cutaway) {
   const geometry::TriangleMesh& t = bore.RouteMesh();
@@ -317,8 +324,7 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
   const Mesh3 cut = BoreMesh(bore, true), solid = BoreMesh(bore, false);
   {
     // One OSMesa context at a time in the process (reports render networks from several threads).
-    static std::mutex gl_mutex;
-    std::lock_guard<std::mutex> gl_lock(gl_mutex);
+    std::lock_guard<std::mutex> gl_lock(GlMutex());
     Gl gl(opt.width, opt.height);
 
     if (opt.overview) {
@@ -412,6 +418,174 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
 
   if (opt.charts) WriteNetworkCharts(sc, opt, &out);
   return out;
+}
+
+std::array<uint8_t, 3> CoveredColor() { return {46, 160, 67}; }
+std::array<uint8_t, 3> UncoveredColor() { return {214, 39, 40}; }
+std::array<uint8_t, 3> LaunchColor() { return {40, 70, 230}; }
+
+namespace {
+std::array<float, 4> Rgba(const std::array<uint8_t, 3>& c) {
+  return {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1};
+}
+cv::Scalar Bgr(const std::array<uint8_t, 3>& c) { return cv::Scalar(c[2], c[1], c[0]); }
+
+// A tube of radius r along a -> b (open ends), 12 sides.
+void AddTube(Mesh3& m, const Vec3& a, const Vec3& b, double r) {
+  const Vec3 t = b - a;
+  if (t.norm() < 1e-9) return;
+  const Vec3 w = t.normalized();
+  const Vec3 x = (std::abs(w.z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX()).cross(w).normalized();
+  const Vec3 y = w.cross(x);
+  const int n = 12, base = static_cast<int>(m.v.size());
+  for (int k = 0; k < n; ++k) {
+    const double phi = 2 * M_PI * k / n;
+    const Vec3 off = r * (std::cos(phi) * x + std::sin(phi) * y);
+    m.v.push_back(a + off);
+    m.v.push_back(b + off);
+  }
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    m.f.push_back({base + 2 * k, base + 2 * k1, base + 2 * k1 + 1});
+    m.f.push_back({base + 2 * k, base + 2 * k1 + 1, base + 2 * k + 1});
+  }
+}
+}  // namespace
+
+void WriteSurveyOverview(const survey::Result& r, const std::string& path, int width, int height) {
+  // The scene's extent: every centre line point.
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const auto& c : r.components)
+    for (const auto& line : c.component.lines_mm)
+      for (const Vec3& p : line) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+  for (const auto& lp : r.launch_points) {
+    lo = lo.cwiseMin(lp.end.point_mm);
+    hi = hi.cwiseMax(lp.end.point_mm);
+  }
+  if (lo.x() > hi.x()) lo = hi = Vec3::Zero();
+  const Vec3 center = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * (hi - lo).norm(), 500.0);
+  // A long line drawn at its true bore would be a hair: at least 0.4 % of the scene's size.
+  const double thin = 0.004 * radius;
+  Mesh3 covered, uncovered, launches, stops;
+  covered.rgba = Rgba(CoveredColor());
+  uncovered.rgba = Rgba(UncoveredColor());
+  launches.rgba = Rgba(LaunchColor());
+  stops.rgba = {0.1f, 0.1f, 0.1f, 1};
+  for (const auto& c : r.components) {
+    const double rad = std::max(0.5 * c.component.bore_mm, thin);
+    for (const auto& line : c.component.lines_mm)
+      for (size_t k = 1; k < line.size(); ++k)
+        AddTube(c.covered ? covered : uncovered, line[k - 1], line[k], rad);
+  }
+  // Markers stand out of the tubes: wider than the widest bore drawn.
+  double widest = thin;
+  for (const auto& c : r.components) widest = std::max(widest, 0.5 * c.component.bore_mm);
+  const double mark = std::max(2.5 * thin, 1.4 * widest);
+  auto cube = [&](Mesh3& m, const Vec3& p, double h) {
+    AddBox(m, p, h * Vec3::UnitX(), h * Vec3::UnitY(), h * Vec3::UnitZ());
+  };
+  for (const auto& lp : r.launch_points) cube(launches, lp.end.point_mm, mark);
+  // Blocking spots: each route's stop at its farthest roll; routes stopping at one spot share
+  // one label.
+  struct Spot {
+    Vec3 p;
+    std::string text;
+  };
+  std::vector<Spot> spots;
+  for (const auto& rt : r.routes) {
+    const survey::Drive* d = survey::Farthest(rt);
+    if (!d || d->complete || !d->first_failure) continue;
+    const std::string what = "L" + std::to_string(rt.from + 1);
+    auto same = std::find_if(spots.begin(), spots.end(),
+                             [&](const Spot& s) { return (s.p - d->stop_mm).norm() < 2 * mark; });
+    if (same != spots.end()) {
+      same->text += ", " + what + " " + std::string(d->first_failure->name());
+    } else {
+      spots.push_back({d->stop_mm, what + " " + std::string(d->first_failure->name())});
+      cube(stops, d->stop_mm, 1.4 * mark);
+    }
+  }
+
+  namespace fs = std::filesystem;
+  cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
+  ft->loadFontData("/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", 0);
+  cv::Mat img;
+  Camera cam{
+      center + Vec3(1.0, -1.6, 0.9).normalized() * (radius / std::tan(units::Rad(20)) * 1.05),
+      center, Vec3::UnitZ(), 40};
+  std::vector<cv::Point> launch_px, spot_px;
+  {
+    std::lock_guard<std::mutex> gl_lock(GlMutex());
+    Gl gl(width, height);
+    img = gl.Render({covered, uncovered, launches, stops}, cam);
+    for (const auto& lp : r.launch_points) launch_px.push_back(gl.Project(lp.end.point_mm));
+    for (const auto& sp : spots) spot_px.push_back(gl.Project(sp.p));
+  }
+  // Labels beside their point; one that would cover another moves up or down, with a leader.
+  std::vector<cv::Rect> placed;
+  auto label = [&](const cv::Point& p, const std::string& text, const cv::Scalar& color) {
+    if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height) return;
+    int base = 0;
+    const cv::Size sz = ft->getTextSize(text, 15, -1, &base);
+    cv::Rect box(p.x + 10, p.y - sz.height - 6, sz.width + 8, sz.height + 10);
+    for (int k = 1; k < 40; ++k) {
+      const bool hit = std::any_of(placed.begin(), placed.end(),
+                                   [&](const cv::Rect& o) { return (o & box).area() > 0; });
+      if (!hit) break;
+      const int dy = (k + 1) / 2 * (box.height + 2) * (k % 2 ? 1 : -1);
+      box.y = p.y - sz.height - 6 + dy;
+    }
+    placed.push_back(box);
+    if (std::abs(box.y + box.height / 2 - p.y) > box.height)
+      cv::line(img, p, {box.x, box.y + box.height / 2}, color, 1, cv::LINE_AA);
+    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img, box, color, 1);
+    ft->putText(img, text, {box.x + 3, box.y + sz.height + 4}, 15, color, -1, cv::LINE_AA, true);
+  };
+  for (size_t i = 0; i < launch_px.size(); ++i)
+    label(launch_px[i], "L" + std::to_string(i + 1), Bgr(LaunchColor()));
+  for (size_t i = 0; i < spot_px.size(); ++i)
+    label(spot_px[i], "stop: " + spots[i].text, cv::Scalar(20, 20, 20));
+  // Title and legend.
+  std::string files;
+  for (const auto& f : r.files)
+    files += (files.empty() ? "" : ", ") + fs::path(f).filename().string();
+  const double pct = r.total_length_mm > 0 ? 100 * r.covered_length_mm / r.total_length_mm : 0;
+  ft->putText(img,
+              "Survey of " + files + ": " + format::Fixed(pct, 1) + " % of " +
+                  format::Fixed(r.total_length_mm / 1000, 1) + " m inspected there and back",
+              {20, 34}, 22, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+  const std::pair<std::array<uint8_t, 3>, std::string> keys[] = {
+      {CoveredColor(), "inspected there and back"},
+      {UncoveredColor(), "not inspected"},
+      {LaunchColor(), "launch point (open end)"},
+      {{26, 26, 26}, "where a route stops (its farthest roll)"}};
+  int y = 56;
+  for (const auto& [rgb, text] : keys) {
+    cv::rectangle(img, {20, y}, {38, y + 18}, Bgr(rgb), cv::FILLED);
+    ft->putText(img, text, {46, y + 15}, 15, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+    y += 26;
+  }
+  // A scale bar: 1, 2 or 5 x 10^k mm, about a fifth of the picture's width at the scene's centre.
+  {
+    const double mm_per_px = 2 * radius * 1.05 / height;  // the camera's view at the centre
+    double want = 0.2 * width * mm_per_px, unit = std::pow(10, std::floor(std::log10(want)));
+    const double len = want / unit >= 5 ? 5 * unit : want / unit >= 2 ? 2 * unit : unit;
+    const int px = static_cast<int>(len / mm_per_px);
+    const int x0 = 20, y0 = height - 24;
+    cv::line(img, {x0, y0}, {x0 + px, y0}, cv::Scalar(0, 0, 0), 2);
+    cv::line(img, {x0, y0 - 6}, {x0, y0 + 6}, cv::Scalar(0, 0, 0), 2);
+    cv::line(img, {x0 + px, y0 - 6}, {x0 + px, y0 + 6}, cv::Scalar(0, 0, 0), 2);
+    ft->putText(img,
+                len >= 1000 ? format::Fixed(len / 1000, 0) + " m (at the centre)"
+                            : format::Fixed(len, 0) + " mm (at the centre)",
+                {x0 + px + 10, y0 + 6}, 15, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+  }
+  WritePng(img, path);
 }
 
 }  // namespace pipeclimb::render

@@ -14,6 +14,7 @@
 #include "mechanics/poses.h"
 #include "network/route.h"
 #include "robot/robot.h"
+#include "survey/survey.h"
 
 namespace pipeclimb::study {
 class Study;
@@ -74,6 +75,20 @@ VideoInfo ReadVideoInfo(const std::string& path);
 /// Writes overview.png, frames/frame_NNN.png, traverse.webm and charts/*.png into out_dir.
 /// Throws OutputError when a file cannot be written.
 RenderOutputs RenderNetwork(const Scene& scene, const RenderOptions& options);
+
+/// The colours of the survey overview (RGB): inspected there and back, not inspected, launch
+/// points.
+std::array<uint8_t, 3> CoveredColor();
+std::array<uint8_t, 3> UncoveredColor();
+std::array<uint8_t, 3> LaunchColor();
+
+/// A survey's 3-D overview of the whole line (the survey's results, no physics): every component
+/// a tube along its centre line at its nominal bore, in CoveredColor() where it is inspected
+/// there and back and UncoveredColor() where not; each launch point labelled (L1, L2, ...) and
+/// each route's blocking spot (where it stops at its farthest roll) marked with its check; a
+/// legend. Writes a PNG; throws OutputError when it cannot.
+void WriteSurveyOverview(const survey::Result& result, const std::string& path, int width = 1280,
+                         int height = 720);
 
 /// The charts alone (part of RenderNetwork when options.charts).
 void WriteNetworkCharts(const Scene& scene, const RenderOptions& options, RenderOutputs* out);

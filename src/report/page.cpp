@@ -3,6 +3,7 @@
 // files are the records the CLI writes for the same network and options.
 #include <cmath>
 #include <ostream>
+#include <sstream>
 
 #include "core/errors.h"
 #include "core/files.h"
@@ -11,6 +12,7 @@
 #include "core/text.h"
 #include "render/render.h"
 #include "report/internal.h"
+#include "survey/survey.h"
 #include "verdicts/verdicts.h"
 
 namespace pipeclimb::report::detail {
@@ -256,6 +258,28 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     page.set("robot_rows", robot_rows);
     // The paper's network, recognised by its route: its published numbers beside ours.
     if (study.IsPaperNetwork()) page.set("paper", PaperComparison(study));
+    // A PCF file is a plant: its whole line surveyed (survey.json, survey.csv, survey.txt and
+    // survey_overview.png = `survey FILE --out DIR` with its defaults: every roll, every open end).
+    if (study.pcf_import()) {
+      say("survey");
+      survey::Options so;
+      so.mus = kinematics::SweepAngles(1.0);
+      const survey::Result sv = survey::Survey({path}, robot, so);
+      WriteJsonFile(dir / "survey.json", [&](JsonWriter& w) { survey::WriteSurveyJson(w, sv); });
+      WriteTextFile(dir / "survey.csv", [&](std::ostream& os) { survey::WriteSurveyCsv(os, sv); });
+      std::ostringstream text;
+      survey::WriteSurveyText(text, sv);
+      files::WriteFileAtomic((dir / "survey.txt").string(), text.str());
+      render::WriteSurveyOverview(sv, (dir / "survey_overview.png").string(), 960, 540);
+      data s;
+      s.set("coverage",
+            F(sv.total_length_mm > 0 ? 100 * sv.covered_length_mm / sv.total_length_mm : 0.0, 1) +
+                " % of " + F(sv.total_length_mm / 1000, 1) + " m (" +
+                std::to_string(sv.components_covered) + " of " +
+                std::to_string(sv.components.size()) + " components)");
+      s.set("text", Utf8(text.str()));
+      page.set("survey", s);
+    }
   } catch (const InputError& e) {
     row.invalid = true;
     row.verdict = "INVALID";

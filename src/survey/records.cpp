@@ -234,9 +234,7 @@ void WriteSurveyText(std::ostream& os, const Result& r) {
   // Blocking spots: each route's first failure at its farthest-reaching roll.
   os << "\nWhere the robot stops (each route at the roll that gets farthest):\n";
   for (const Route& rt : r.routes) {
-    const Drive* best = nullptr;
-    for (const Drive& d : rt.drives)
-      if (!best || d.reach_mm > best->reach_mm + 1e-9) best = &d;
+    const Drive* best = Farthest(rt);
     if (!best) continue;
     if (best->complete) {
       os << "  L" << rt.from + 1 << ": reaches the end (" << rt.ends << ")";

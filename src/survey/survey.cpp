@@ -100,6 +100,13 @@ robot::Robot Reversed(const robot::Robot& robot) {
   return r;
 }
 
+const Drive* Farthest(const Route& route) {
+  const Drive* best = nullptr;
+  for (const Drive& d : route.drives)
+    if (!best || d.reach_mm > best->reach_mm + 1e-9) best = &d;
+  return best;
+}
+
 Band Bands(const std::vector<double>& mus, const std::vector<bool>& on) {
   Band b;
   for (size_t i = 0; i < mus.size(); ++i) {
@@ -229,6 +236,7 @@ Result Survey(const std::vector<std::string>& files, const robot::Robot& robot,
       Drive& d = r.drives[i];
       d.mu_deg = o.mu_deg;
       d.reach_mm = o.reach_mm;
+      d.stop_mm = fr.At(o.reach_mm).p;
       d.complete = o.complete;
       d.first_failure = o.first_failure;
       if (!o.complete && o.reach_mm <= r.start_s_mm + verdicts::kLocateMm) {

@@ -43,6 +43,7 @@ struct LaunchPoint {
 struct Drive {
   double mu_deg = 0;
   double reach_mm = 0;  ///< body-centre arc length where it stops (the end when complete)
+  network::Vec3 stop_mm = network::Vec3::Zero();  ///< the route's centre line there (pictures)
   bool complete = false;
   std::optional<verdicts::Verdict> first_failure;  ///< route index/type of the forward route
   /// Driven back from the reach to the launch point (the reversed route, the robot turned round).
@@ -110,6 +111,10 @@ Result Survey(const std::vector<std::string>& files, const robot::Robot& robot,
 /// The robot driven backwards: the same robot with its front and rear exchanged (roller and
 /// linkage offsets mirrored along the module).
 robot::Robot Reversed(const robot::Robot& robot);
+
+/// The drive of a route that gets farthest (the first of the largest reach); null when it has
+/// none. The blocking spot of the text summary and the overview picture.
+const Drive* Farthest(const Route& route);
 
 /// The intervals of `mus` (as asked, in order) where `on` holds: runs of consecutive ones.
 Band Bands(const std::vector<double>& mus, const std::vector<bool>& on);

@@ -427,6 +427,13 @@ d_s=$(fresh_dir survey-out)
 run survey tests/pcf/plant-two-a.pcf --mu 0 --out "$d_s/s"
 if [ "$RC" -eq 0 ] && [ -s "$d_s/s/survey.json" ] && [ -s "$d_s/s/survey.csv" ] && cmp -s "$OUT" "$d_s/s/survey.txt"; then ok survey_out_equals_stdout
 else fail survey_out_equals_stdout "exit $RC; $(ls -A "$d_s/s" 2>&1 | tr '\n' ' ')"; fi
+# --out draws (pipeclimb forwards it to pipeclimb-pictures): the overview is a PNG, and the JSON
+# in the folder is the --json output.
+if [ "$(head -c 8 "$d_s/s/overview.png" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ]; then ok survey_out_overview_png
+else fail survey_out_overview_png "no PNG overview.png in $d_s/s: $(ls -A "$d_s/s" 2>&1 | tr '\n' ' ')"; fi
+run survey tests/pcf/plant-two-a.pcf --mu 0 --json
+if cmp -s "$OUT" "$d_s/s/survey.json"; then ok survey_out_json_equals_stdout
+else fail survey_out_json_equals_stdout "survey.json differs from survey --json"; fi
 run import tests/pcf/tee-reducer.pcf --branch 25:end1
 expect_err import_branch_entry_port 2 '--branch: 25:end1: the route enters the TEE at line 25 through that port'
 run import "$PCF" --schedule 41

@@ -162,5 +162,7 @@ if __name__ == "__main__":
     if len(sys.argv) == 3 and sys.argv[1] == "--bench-line":
         n = write_bench_line(sys.argv[2])
         print(f"{sys.argv[2]}: {n} components", file=sys.stderr)
-    else:
+    elif len(sys.argv) <= 2 and not (len(sys.argv) == 2 and sys.argv[1].startswith("-")):
         write_tests(pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).parent))
+    else:
+        sys.exit(__doc__)

@@ -69,3 +69,47 @@ TEST_CASE("Nice ticks", "[render]") {
   t = render::NiceTicks(0.33, 1.36, 6);
   CHECK(t[1] - t[0] == Approx(0.2));
 }
+
+TEST_CASE("The survey overview colours each component by its coverage", "[render][survey]") {
+  // A capped tee branch (tests/pcf/make_plants.py): the run is inspected, the branch is not.
+  survey::Options o;
+  o.mus = {0, 60};
+  const survey::Result r =
+      survey::Survey({pipeclimb::testing::SourcePath("tests/pcf/plant-tee-branch-cap.pcf")},
+                     robot::DefaultRobot(), o);
+  REQUIRE(r.components_covered > 0);
+  REQUIRE(r.components_covered < static_cast<int>(r.components.size()));
+  for (const auto& c : r.components) REQUIRE_FALSE(c.component.lines_mm.empty());
+  auto dir = std::filesystem::temp_directory_path() / "pipeclimb_survey_overview_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::vector<std::array<uint8_t, 3>> colors = {render::CoveredColor(),
+                                                      render::UncoveredColor()};
+  render::WriteSurveyOverview(r, (dir / "some.png").string(), 640, 360);
+  const auto some = render::ReadImageStats((dir / "some.png").string(), colors, 20);
+  CHECK(some.width == 640);
+  CHECK(some.height == 360);
+  // Each legend swatch is 19 x 19 pixels; the tubes add many more of their colour.
+  const long swatch = 19 * 19;
+  CHECK(some.color_pixels[0] > 5 * swatch);
+  CHECK(some.color_pixels[1] > 5 * swatch);
+  // The same line with every component covered, then none: only the other colour's swatch stays.
+  survey::Result all = r, none = r;
+  for (auto& c : all.components) c.covered = true;
+  for (auto& c : none.components) c.covered = false;
+  render::WriteSurveyOverview(all, (dir / "all.png").string(), 640, 360);
+  render::WriteSurveyOverview(none, (dir / "none.png").string(), 640, 360);
+  const auto a = render::ReadImageStats((dir / "all.png").string(), colors, 20);
+  const auto n = render::ReadImageStats((dir / "none.png").string(), colors, 20);
+  CHECK(a.color_pixels[1] <= swatch);
+  CHECK(n.color_pixels[0] <= swatch);
+  CHECK(a.color_pixels[0] > some.color_pixels[0]);
+  CHECK(n.color_pixels[1] > some.color_pixels[1]);
+  // The tubes' pixels move between the colours, about all of them (shading changes a few).
+  const double moved = static_cast<double>(a.color_pixels[0] - swatch);
+  CHECK(std::abs(moved - (some.color_pixels[0] + some.color_pixels[1] - 2 * swatch)) < 0.1 * moved);
+  // An output that cannot be written is an OutputError.
+  CHECK_THROWS_AS(render::WriteSurveyOverview(r, (dir / "no" / "such" / "x.png").string()),
+                  OutputError);
+  std::filesystem::remove_all(dir);
+}

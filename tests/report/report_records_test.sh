@@ -29,6 +29,15 @@ for net in "${NETS[@]}"; do
   run simulate "$net" --mu 30 --csv "$TMP/series.csv"
   if [ "$RC" -le 1 ] && cmp -s "$TMP/series.csv" "$d/simulate_3ood.csv"; then ok "$slug/simulate_3ood.csv"
   else fail "$slug/simulate_3ood.csv" "differs from \`pipeclimb simulate $net --mu 30 --csv F\`"; fi
+  if [[ $net == *.pcf ]]; then  # a plant: the whole line surveyed
+    same "$slug/survey.json" "$d/survey.json" survey "$net" --json
+    same "$slug/survey.csv" "$d/survey.csv" survey "$net" --csv
+    same "$slug/survey.txt" "$d/survey.txt" survey "$net"
+    if [ -s "$d/survey_overview.png" ] && grep -q 'id="survey"' "$d/index.html"; then ok "$slug/survey_section"
+    else fail "$slug/survey_section" "no survey_overview.png or no survey section on the page"; fi
+  elif [ -e "$d/survey.json" ] || grep -q 'id="survey"' "$d/index.html"; then
+    fail "$slug/no_survey" "a network file's page has a survey"
+  else ok "$slug/no_survey"; fi
   run export "$net" --mesh "$TMP/bore.ply"
   if [ "$RC" -eq 0 ] && cmp -s "$TMP/bore.ply" "$d/bore.ply"; then ok "$slug/bore.ply"
   else fail "$slug/bore.ply" "differs from \`pipeclimb export $net --mesh F.ply\`"; fi

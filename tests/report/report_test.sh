@@ -13,8 +13,10 @@ ok() { PASS=$((PASS + 1)); echo "ok $1"; }
 fail() { FAIL=$((FAIL + 1)); echo "FAIL $1: $2"; }
 export -n DISPLAY 2>/dev/null; unset DISPLAY
 
-# A network whose name is a script, beside the paper network and an invalid file.
-python3 - "$SRC/networks/mpc3-paper.json" "$TMP/evil.json" <<'PY'
+# A network whose name is a script, beside the paper network, the tee network and an invalid file.
+# (The paper's page runs three multibody simulations, ~25 s: the test reports it twice only, here
+# and in the determinism check; the other networks are small ones.)
+python3 - "$SRC/networks/tee-run-cap-nps10.json" "$TMP/evil.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 d["name"] = "<script>alert(1)</script>"
@@ -22,7 +24,7 @@ d["description"] = "A & B <b>bold</b> \"quoted\""
 json.dump(d, open(sys.argv[2], "w"))
 PY
 cd "$SRC"
-"$BIN" report networks/mpc3-paper.json "$TMP/evil.json" tests/bad/nps_11.json --out "$TMP/out/report" --jobs 2 --frames 3 >"$TMP/stdout" 2>"$TMP/stderr"
+"$BIN" report networks/mpc3-paper.json networks/tee-run-cap-nps10.json "$TMP/evil.json" tests/bad/nps_11.json --out "$TMP/out/report" --jobs 2 --frames 2 >"$TMP/stdout" 2>"$TMP/stderr"
 rc=$?
 if [ "$rc" -eq 2 ]; then ok report_invalid_input_exit_2; else fail report_invalid_input_exit_2 "exit $rc"; fi
 idx="$TMP/out/report/index.html"
@@ -59,26 +61,27 @@ if [ -z "$why" ]; then ok report_local_links_resolve; else fail report_local_lin
 
 # Interrupted run: the previous report stays as it was.
 before=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
-"$BIN" report networks/mpc3-paper.json networks/plant-riser-nps10.json --out "$TMP/out/report" --jobs 1 >/dev/null 2>&1 &
+"$BIN" report networks/tee-run-cap-nps10.json networks/plant-riser-nps10.json --out "$TMP/out/report" --jobs 1 >/dev/null 2>&1 &
 pid=$!
 sleep 3
 kill -9 "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
 after=$(cd "$TMP/out" && find report -type f | sort | xargs md5sum | md5sum)
 if [ "$before" = "$after" ]; then ok report_interrupted_keeps_previous; else fail report_interrupted_keeps_previous "report changed"; fi
 
-# Deterministic: two runs (one and two jobs) give byte-identical HTML, JSON and CSV (the PNG and
-# WebM files come from OpenCV/FFmpeg and are not compared).
+# Deterministic: the same networks in a run with one job and in the first run (two jobs, beside
+# other networks) give byte-identical pages, JSON and CSV (the PNG and WebM files come from
+# OpenCV/FFmpeg and are not compared).
 "$BIN" report networks/mpc3-paper.json networks/tee-run-cap-nps10.json --out "$TMP/det/a" --jobs 1 --frames 2 >/dev/null 2>&1
-"$BIN" report networks/mpc3-paper.json networks/tee-run-cap-nps10.json --out "$TMP/det/b" --jobs 2 --frames 2 >/dev/null 2>&1
-why=$(cd "$TMP/det" && n=$(find a -type f \( -name '*.html' -o -name '*.json' -o -name '*.csv' \) | wc -l) && \
+why=$(n=$(find "$TMP/det/a" -type f \( -name '*.html' -o -name '*.json' -o -name '*.csv' \) | wc -l) && \
   if [ "$n" -lt 6 ]; then echo "only $n files"; fi; \
-  diff -rq -x '*.png' -x '*.webm' a b | head -3)
+  for net in mpc3-paper tee-run-cap-nps10; do \
+    diff -rq -x '*.png' -x '*.webm' "$TMP/det/a/$net" "$TMP/out/report/$net" | head -3; done)
 if [ -z "$why" ]; then ok report_deterministic; else fail report_deterministic "$why"; fi
 
 # Names from input files never make paths outside --out: a file called "..json" whose network is
 # named "../../../escaped", beside a symlink planted in the old report.
 mkdir -p "$TMP/safe/in" "$TMP/safe/out"
-python3 - "$SRC/networks/mpc3-paper.json" "$TMP/safe/in/..json" <<'PY'
+python3 - "$SRC/networks/tee-run-cap-nps10.json" "$TMP/safe/in/..json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 d["name"] = "../../../escaped"
