@@ -11,6 +11,7 @@
 #include "cli/common.h"
 #include "cli/options.h"
 #include "core/limits.h"
+#include "core/text.h"
 #include "survey/survey.h"
 
 namespace pipeclimb::cli {
@@ -28,8 +29,23 @@ struct SurveyOptions {
   std::string pipeline = "all";
   std::string schedule = "40";
   double pcf_tolerance_mm = 1.0;
+  std::vector<std::string> open;
   WallOptions wall;
 };
+
+// --open FILE:LINE or LINE (in the first file).
+pcf::Opening ParseOpening(const std::string& v) {
+  const size_t colon = v.rfind(':');
+  const std::string line = colon == std::string::npos ? v : v.substr(colon + 1);
+  const auto n = text::ParseWhole(line);
+  if (line.empty() || line.find_first_not_of("0123456789") != std::string::npos || !n || *n < 1 ||
+      *n > 100000000 || (colon != std::string::npos && colon == 0))
+    throw InputError("command line", {}, "--open",
+                     "\"" + text::Shown(v) +
+                         "\" is not a component's line (allowed: LINE, or FILE:LINE for another "
+                         "file than the first, e.g. 42 or plant-b.pcf:42)");
+  return {colon == std::string::npos ? "" : v.substr(0, colon), static_cast<int>(*n)};
+}
 
 int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
   if (opt.json && opt.csv)
@@ -49,6 +65,7 @@ int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
   so.study.pcf.pipeline = opt.pipeline;
   so.study.pcf.schedule = opt.schedule;
   so.study.pcf.tolerance_mm = opt.pcf_tolerance_mm;
+  for (const auto& v : opt.open) so.study.pcf.opened.push_back(ParseOpening(v));
   const survey::Result r = survey::Survey(opt.files, robot, so);
   // The import's warnings: the first ones, and how many more (--json lists every one).
   constexpr size_t kShown = 20;
@@ -125,6 +142,10 @@ void SetupSurvey(CLI::App& app, Runner* run, SurveyPictures pictures) {
                   "Also write survey.json, survey.csv, survey.txt and overview.png (the line in "
                   "3-D coloured by coverage, launch points and where each route stops) into "
                   "this folder");
+  sub->add_option("--open", opt->open,
+                  "Take the component whose record is on LINE (or FILE:LINE) out of the line to "
+                  "insert the robot there (a spool, valve or flange pair): the ends it joined "
+                  "become launch points (repeatable)");
   sub->add_option("--pipeline", opt->pipeline,
                   "PIPELINE-REFERENCE to survey (default \"all\": every pipeline of every file)");
   sub->add_option("--schedule", opt->schedule,

@@ -216,6 +216,26 @@ class Importer {
       if (chosen == -1 || std::max(p, 0) == chosen) ctx_.selected.push_back(static_cast<int>(i));
     }
     ctx_.pipeline_name = chosen == -1 ? "all" : (pl.empty() ? "(unnamed)" : pl[chosen].name);
+    // Components taken out of the line (--open): their neighbours' ends become open ends.
+    for (const Opening& o : ctx_.opt.opened) {
+      const std::string want = o.file.empty() ? ctx_.file : o.file;
+      auto same_file = [&](const std::string& f) {
+        return f == want ||
+               std::filesystem::path(f).filename() == std::filesystem::path(want).filename();
+      };
+      auto it = std::find_if(ctx_.selected.begin(), ctx_.selected.end(), [&](int ci) {
+        const Component& c = ctx_.C(ci);
+        return ctx_.LocalLine(c.line) == o.line && same_file(ctx_.FileOf(c.line)) &&
+               c.role != Role::kOlet;
+      });
+      if (it == ctx_.selected.end())
+        throw OptionError("open", (o.file.empty() ? "" : o.file + ":") + std::to_string(o.line) +
+                                      " is not the line of a piping component's record in " + want +
+                                      " (allowed: the line of a PIPE, FLANGE, VALVE, "
+                                      "ELBOW, TEE, ... record of pipeline \"" +
+                                      ctx_.pipeline_name + "\")");
+      ctx_.selected.erase(it);
+    }
     if (ctx_.selected.empty())
       throw InputError(ctx_.FileOf(pl.empty() ? 0 : pl[std::max(chosen, 0)].line),
                        ctx_.At(pl.empty() ? 0 : pl[std::max(chosen, 0)].line), "PIPELINE-REFERENCE",

@@ -33,6 +33,12 @@ struct BranchChoice {
   std::string port;
 };
 
+/// A component taken out of the line: the line of its record, in `file` (empty: the first file).
+struct Opening {
+  std::string file;
+  int line = 0;
+};
+
 struct Options {
   std::string pipeline;  ///< "" = the first pipeline; "all" = every pipeline as one
   std::optional<Start> start;
@@ -45,6 +51,9 @@ struct Options {
   bool reverse = false;
   /// Every route of the plant is wanted (a survey): components off this route are no warning.
   bool plant = false;
+  /// Components taken out of the line (a spool, valve or flange pair removed to insert the robot
+  /// there): the ends they joined become open ends, and they are no part of the plant.
+  std::vector<Opening> opened;
 };
 
 /// An option value that does not fit the file (a --start that is no open end, ...): the CLI

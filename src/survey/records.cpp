@@ -111,6 +111,9 @@ void WriteSurveyJson(JsonWriter& w, const Result& r) {
   w.Key("mus_deg").BeginArray();
   for (double m : r.mus) w.Value(m);
   w.EndArray();
+  w.Key("opened").BeginArray();
+  for (const auto& o : r.opened) w.Value(o);
+  w.EndArray();
   w.Field("poses", r.poses);
   w.Key("recommended_launch_points").BeginArray();
   for (const Pick& p : r.recommended) {
@@ -200,6 +203,11 @@ void WriteSurveyText(std::ostream& os, const Result& r) {
   os << "Survey of " << files << " (" << r.components.size() << " components, "
      << format::Fixed(r.total_length_mm / 1000, 1) << " m), robot " << r.robot_name << ", "
      << r.mus.size() << " orientations\n";
+  if (!r.opened.empty()) {
+    os << "Taken out of the line to insert the robot:";
+    for (const auto& o : r.opened) os << " " << o;
+    os << "\n";
+  }
   const double frac = r.total_length_mm > 0 ? r.covered_length_mm / r.total_length_mm : 0;
   os << "Coverage: " << format::Fixed(100 * frac, 1) << " % of the length ("
      << format::Fixed(r.covered_length_mm / 1000, 1) << " m; " << r.components_covered << " of "

@@ -149,6 +149,8 @@ Result Survey(const std::vector<std::string>& files, const robot::Robot& robot,
       if (seen_warnings.insert(w.ToString()).second) res.warnings.push_back(w);
   };
   add_warnings(plant.network.warnings);
+  for (const pcf::Opening& o : po.opened)
+    res.opened.push_back((o.file.empty() ? files.front() : o.file) + ":" + std::to_string(o.line));
   for (const auto& c : plant.plant) {
     res.components.push_back({c, false, {}, ""});
     res.total_length_mm += c.length_mm;

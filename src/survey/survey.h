@@ -102,6 +102,9 @@ struct Result {
   std::vector<Pick> recommended;
   std::vector<Warning> warnings;  ///< the plant import's
   long poses = 0;
+  /// Components taken out of the line to insert the robot there (Options::study.pcf.opened), as
+  /// named: each a "FILE:LINE KEYWORD".
+  std::vector<std::string> opened;
 };
 
 /// Surveys the plant in `files` (PCF). Throws InputError (a file, an option) as the commands do.

@@ -434,6 +434,13 @@ else fail survey_out_overview_png "no PNG overview.png in $d_s/s: $(ls -A "$d_s/
 run survey tests/pcf/plant-two-a.pcf --mu 0 --json
 if cmp -s "$OUT" "$d_s/s/survey.json"; then ok survey_out_json_equals_stdout
 else fail survey_out_json_equals_stdout "survey.json differs from survey --json"; fi
+run survey tests/pcf/plant-riser-cap.pcf --open 3
+expect_err survey_open_not_a_component 2 '--open: 3 is not the line of a piping component.s record in .*plant-riser-cap\.pcf'
+run survey tests/pcf/plant-riser-cap.pcf --open 1x9
+expect_err survey_open_bad_value 2 '--open: "1x9" is not a component.s line \(allowed: LINE, or FILE:LINE'
+run survey tests/pcf/plant-riser-cap.pcf --open 19 --mu 0
+if [ "$RC" -eq 0 ] && grep -q 'Taken out of the line to insert the robot: .*plant-riser-cap.pcf:19' "$OUT"; then ok survey_open_line
+else fail survey_open_line "$(rc_why 0); $(head -c 300 "$OUT")"; fi
 run import tests/pcf/tee-reducer.pcf --branch 25:end1
 expect_err import_branch_entry_port 2 '--branch: 25:end1: the route enters the TEE at line 25 through that port'
 run import "$PCF" --schedule 41

@@ -77,6 +77,45 @@ TEST_CASE("A riser down to a cap: down passes; back up only when the tracks grip
     CHECK_THAT(c.blocked_by, Catch::Contains("not retrievable: traction fails driving back"));
 }
 
+TEST_CASE("A component taken out of the line makes two launch points", "[survey]") {
+  // The riser plant with its 6.2 m riser (the PIPE on line 19) taken out: the elbows' ends it
+  // joined are open; the riser is no part of the line.
+  const auto whole = Run({"tests/pcf/plant-riser-cap.pcf"}, robot::DefaultRobot(), {0, 60});
+  std::vector<std::string> files = {SourcePath("tests/pcf/plant-riser-cap.pcf")};
+  survey::Options o;
+  o.mus = {0, 60};
+  o.study.pcf.opened = {{"", 19}};
+  const auto cut = survey::Survey(files, robot::DefaultRobot(), o);
+  REQUIRE(cut.components.size() == whole.components.size() - 1);
+  double riser = 0;
+  for (const auto& c : whole.components)
+    if (c.component.line == 19) riser = c.component.length_mm;
+  CHECK(riser == Approx(6000).margin(500));
+  for (const auto& c : cut.components) CHECK(c.component.line != 19);
+  CHECK(cut.total_length_mm == Approx(whole.total_length_mm - riser));
+  REQUIRE(cut.launch_points.size() == 3);
+  int elbow_ends = 0;
+  for (const auto& lp : cut.launch_points) elbow_ends += lp.end.component == "ELBOW";
+  CHECK(elbow_ends == 2);
+  // From the flange: the run and the upper elbow, out through the opening at its far end.
+  const survey::Route& from_flange = cut.routes[cut.launch_points[0].route];
+  CHECK(from_flange.to >= 0);
+  CHECK(cut.launch_points[from_flange.to].end.component == "ELBOW");
+  // Every component left is inspected, and the survey says what was taken out.
+  CHECK(cut.components_covered == static_cast<int>(cut.components.size()));
+  REQUIRE(cut.opened.size() == 1);
+  CHECK_THAT(cut.opened[0], Catch::EndsWith("plant-riser-cap.pcf:19"));
+  // A line that is no component's record is an error naming --open's option.
+  o.study.pcf.opened = {{"", 3}};
+  try {
+    survey::Survey(files, robot::DefaultRobot(), o);
+    FAIL("no error");
+  } catch (const pcf::OptionError& e) {
+    CHECK(e.option() == "open");
+    CHECK_THAT(e.message(), Catch::Contains("3 is not the line of a piping component"));
+  }
+}
+
 TEST_CASE("A tee's capped branch is reachable only through a branch turn", "[survey]") {
   // Flange, 1378.5 mm pipe, tee (C = 381), 1378.5 mm pipe, 90° elbow, 3519 mm pipe, flange; the
   // branch: 2848 mm pipe and a 152 mm cap. Lengths along the centre line through each corner
