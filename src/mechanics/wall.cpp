@@ -193,7 +193,7 @@ WallModel::WallModel(const network::Route& route, const geometry::Bore* bore, Wa
     const Segment& seg = route.segments()[g.first_segment];
     tori_.push_back(seg.kind == Segment::Kind::kArc ? TorusOf(seg) : TorusFrame{});
   }
-  PC_DEMAND(!NeedsMesh(route, mode) || bore, "a bore mesh for a route that needs one");
+  PC_DEMAND(!NeedsMesh(mode) || bore, "a bore mesh for the mesh mode");
 }
 
 namespace {
@@ -209,11 +209,6 @@ Frustum FrustumOf(const network::Fitting& f, const Segment& seg) {
           seg.r1, shift};
 }
 }  // namespace
-
-bool WallModel::NeedsMesh(const network::Route& route, WallMode mode) {
-  (void)route;  // every fitting has an analytic wall
-  return mode == WallMode::kMesh;
-}
 
 namespace {
 // A tee followed into its branch: the run from the inlet p0 through the centre to its dead end

@@ -24,10 +24,10 @@ class WallModel {
   /// `bore` may be null when every fitting is analytic and the mode is kAuto.
   WallModel(const network::Route& route, const geometry::Bore* bore, WallMode mode);
 
-  /// Does the route need the mesh in this mode?
-  static bool NeedsMesh(const network::Route& route, WallMode mode);
+  /// Does this mode need the bore mesh? (Only kMesh: every fitting has a closed form.)
+  static bool NeedsMesh(WallMode mode) { return mode == WallMode::kMesh; }
   /// Does this model query the mesh (so it must stay on one thread)?
-  bool UsesMesh() const { return bore_ != nullptr && NeedsMesh(route_, mode_); }
+  bool UsesMesh() const { return bore_ != nullptr && NeedsMesh(mode_); }
 
   /// Distance from `a` along unit `u` to the wall; `s` is the route position of `a` (it picks the
   /// fitting). +infinity when the ray meets no wall (an opening).

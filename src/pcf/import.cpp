@@ -322,9 +322,7 @@ class Importer {
       if (c.ports.size() >= 2) len = ctx_.StepLength({ci, 0, 1});
       plant_index[ci] = static_cast<int>(out.plant.size());
       out.plant.push_back({ctx_.FileOf(c.line), ctx_.LocalLine(c.line), c.keyword, len,
-                           c.ports.empty()         ? 0.0
-                           : ctx_.parsed.bore_inch ? 25.4 * c.ports[0].bore
-                                                   : c.ports[0].bore,
+                           c.ports.empty() ? 0.0 : ctx_.bores->BoreMm(c.ports[0].bore),
                            CentreLines(c)});
     }
     const int start_global = ctx_.C(path.front().comp).line;

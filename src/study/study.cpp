@@ -59,7 +59,7 @@ const mechanics::WallModel& Study::wall() {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
   if (!wall_) {
     const geometry::Bore* mesh =
-        mechanics::WallModel::NeedsMesh(*route_, options_.wall) ? &bore() : bore_.get();
+        mechanics::WallModel::NeedsMesh(options_.wall) ? &bore() : bore_.get();
     wall_ = std::make_unique<mechanics::WallModel>(*route_, mesh, options_.wall);
   }
   return *wall_;

@@ -195,7 +195,6 @@ TEST_CASE("Analytic reducers, run tees and caps agree with the mesh", "[analysis
     {"type": "cap"}])"));
   const double tol = 0.2;
   geometry::Bore bore(route, {tol});
-  REQUIRE_FALSE(WallModel::NeedsMesh(route, WallMode::kAuto));
   WallModel analytic(route, nullptr, WallMode::kAuto);
   WallModel mesh(route, &bore, WallMode::kMesh);
   int n = 0, near_rim = 0, bad = 0, clear_checked = 0;
@@ -340,7 +339,6 @@ TEST_CASE("Analytic tees followed into their branch agree with the mesh", "[anal
     {"type": "pipe", "length_mm": 500}])"));
   const double tol = 0.2;
   geometry::Bore bore(route, {tol});
-  REQUIRE_FALSE(WallModel::NeedsMesh(route, WallMode::kAuto));
   WallModel analytic(route, nullptr, WallMode::kAuto);
   WallModel mesh(route, &bore, WallMode::kMesh);
   int n = 0, near_rim = 0, bad = 0, openings = 0, into_branch = 0, clear_checked = 0;

@@ -17,9 +17,7 @@ namespace {
 std::map<std::string, Verdict> Run(const std::string& rel, const robot::Robot& robot,
                                    std::vector<double> mus = {0, 30, 60}, double step = 10) {
   Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath(rel)));
-  std::unique_ptr<geometry::Bore> bore;
-  if (WallModel::NeedsMesh(route, WallMode::kAuto)) bore = std::make_unique<geometry::Bore>(route);
-  WallModel wall(route, bore.get(), WallMode::kAuto);
+  WallModel wall(route, nullptr, WallMode::kAuto);
   CheckResult res = Check(route, robot, wall, mus, step);
   std::map<std::string, Verdict> out;
   for (const auto& v : res.worst) out[std::string(v.name())] = v;
@@ -351,10 +349,7 @@ TEST_CASE("A route in a vertical plane: mirrored rolls are reflections of each o
   SECTION("routes in three dimensions, or a tee's branch out of the plane, have none") {
     for (const char* net : {"networks/plant-riser-nps10.json", "networks/tee-run-cap-nps10.json"}) {
       Route route(pcf::LoadNetworkFile(pipeclimb::testing::SourcePath(net)));
-      std::unique_ptr<geometry::Bore> bore;
-      if (WallModel::NeedsMesh(route, WallMode::kAuto))
-        bore = std::make_unique<geometry::Bore>(route);
-      WallModel wall(route, bore.get(), WallMode::kAuto);
+      WallModel wall(route, nullptr, WallMode::kAuto);
       CHECK_FALSE(MirrorSum(route, robot, wall));
     }
   }
