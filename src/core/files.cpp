@@ -51,6 +51,23 @@ void Unregister(const std::string& path) {
           r.end());
 }
 
+// Removes a temporary while other threads may still be writing into it (the signal thread does
+// not stop the workers): a file created between remove_all's listing and its final rmdir made it
+// fail with ENOTEMPTY and left the folder behind. The folder is first renamed, so writers that open
+// by its old path fail from then on, and removed again until it is gone (bounded).
+void RemoveTempWhileWritten(const std::string& path) {
+  std::error_code ec;
+  const std::string doomed = path + "-removing";  // still matches RemoveStale's pattern
+  fs::rename(path, doomed, ec);
+  const std::string& victim = ec ? path : doomed;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    ec.clear();
+    fs::remove_all(victim, ec);
+    std::error_code e2;
+    if (!fs::exists(fs::symlink_status(victim, e2))) return;
+  }
+}
+
 // Removes (or restores) every registered temporary. Called with the registry lock held.
 void CleanUpLocked() {
   std::error_code ec;
@@ -59,7 +76,7 @@ void CleanUpLocked() {
       fs::rename(t.path, t.restore_to, ec);
       if (!ec) continue;
     }
-    fs::remove_all(t.path, ec);
+    RemoveTempWhileWritten(t.path);
   }
   Registry().clear();
 }
