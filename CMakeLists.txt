@@ -53,6 +53,7 @@ endif()
 
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # Layers, bottom up (cmake/Layers.cmake, docs/design.md): each links only the layers below it.
 foreach(layer IN LISTS PIPECLIMB_LAYERS)

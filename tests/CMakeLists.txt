@@ -22,8 +22,9 @@ add_executable(pipeclimb_tests
   verdicts/check_test.cpp
   dynamics/dynamics_test.cpp
   survey/survey_test.cpp
+  scene3d/scene3d_test.cpp
   render/render_test.cpp)
-target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_survey pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
+target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_scene3d TinyGLTF::TinyGLTF pc_survey pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
 target_include_directories(pipeclimb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -36,6 +37,9 @@ include(Catch)
 catch_discover_tests(pipeclimb_tests)
 add_subdirectory(cli)
 add_subdirectory(report)
+# Every GLB the tool writes passes the Khronos glTF validator (npm, web/node_modules).
+add_test(NAME glb_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene3d/glb_validator.sh
+  $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
 add_test(NAME layer_order COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
 # The multibody engine's tests: a paper traverse each, so label "heavy": not run under the
 # sanitizers, so not built there either.

@@ -30,11 +30,6 @@ std::string TickLabel(double v, double step) {
 
 }  // namespace
 
-std::array<uint8_t, 3> TrackColor(int i) {
-  static const std::array<uint8_t, 3> k[3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}};
-  return k[((i % 3) + 3) % 3];
-}
-
 std::array<uint8_t, 3> NeutralColor(int k) {
   static const std::array<uint8_t, 3> c[4] = {
       {0, 0, 0}, {230, 159, 0}, {204, 121, 167}, {86, 180, 233}};

@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "core/palette.h"
+
 namespace pipeclimb::render {
 
 /// RGB of track A, B, C (Okabe-Ito blue, vermillion, bluish green) and of neutral series.
-std::array<uint8_t, 3> TrackColor(int track);
+using palette::TrackColor;  // the tracks' colours (core/palette.h)
 std::array<uint8_t, 3> NeutralColor(int k);
 
 struct Series {

@@ -244,8 +244,6 @@ std::string Describe(const network::Route& route, const robot::Robot& robot, Che
   return "";
 }
 
-namespace {
-
 Status StatusOf(const robot::Robot& robot, CheckKind c, double margin) {
   if (margin < 0) return Status::kFail;
   if (c == CheckKind::kContact) return margin < 1 ? Status::kWarn : Status::kPass;
@@ -253,6 +251,48 @@ Status StatusOf(const robot::Robot& robot, CheckKind c, double margin) {
   if (scale > 0 && margin < kWarnFraction * scale) return Status::kWarn;
   return Status::kPass;
 }
+
+std::vector<FittingVerdict> PerFitting(const network::Route& route, const robot::Robot& robot,
+                                       const Traversal& t, const std::vector<PoseState>& poses) {
+  const auto& geoms = route.fittings();
+  std::vector<FittingVerdict> out(geoms.size());
+  for (size_t i = 0; i < geoms.size(); ++i) {
+    out[i].index = static_cast<int>(i);
+    out[i].worst_margin = out[i].worst_normalised = kInf;
+    if (!t.complete && geoms[i].s0 > t.reach_s + 1e-9) out[i].status = Status::kUnreached;
+  }
+  const double branch_s = BranchStop(route, robot, t.start_s);
+  for (const PoseState& p : poses) {
+    if (p.fitting < 0 || p.fitting >= static_cast<int>(out.size())) continue;
+    FittingVerdict& f = out[p.fitting];
+    ++f.poses;
+    const PoseMargins m = Margins(route, robot, p, branch_s);
+    for (int k = 0; k < kCheckCount; ++k) {
+      const auto c = static_cast<CheckKind>(k);
+      const Status st = StatusOf(robot, c, m.margin[k]);
+      if (st == Status::kWarn && f.status == Status::kPass) f.status = Status::kWarn;
+      const double scale = MarginScale(robot, c);
+      if (scale > 0 && std::isfinite(m.margin[k]) && m.margin[k] / scale < f.worst_normalised) {
+        f.worst_normalised = m.margin[k] / scale;
+        f.worst_margin = m.margin[k];
+        f.worst_check = c;
+        f.worst_s_mm = p.s;
+      }
+    }
+  }
+  if (t.failure_pose) {
+    const int i = t.failure_pose->fitting;
+    if (i >= 0 && i < static_cast<int>(out.size())) {
+      out[i].status = Status::kFail;
+      out[i].failure = true;
+      out[i].failure_message =
+          Describe(route, robot, t.failure, *t.failure_pose, t.failure_margins);
+    }
+  }
+  return out;
+}
+
+namespace {
 
 Verdict MakeVerdict(const network::Route& route, const robot::Robot& robot, CheckKind c, double mu,
                     const PoseState& p, const PoseMargins& m) {

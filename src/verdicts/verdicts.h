@@ -63,6 +63,10 @@ double ChassisMargin(const robot::Robot& robot, const mechanics::PoseState& p);
 /// judged by stroke and traction), contact and branch (counts, not margins).
 double MarginScale(const robot::Robot& robot, CheckKind c);
 
+/// The status of check c with this margin: fail below 0; warn under kWarnFraction of its scale
+/// (contact: fewer than one support to spare); else pass. The one rule check and every picture use.
+Status StatusOf(const robot::Robot& robot, CheckKind c, double margin);
+
 /// Traction capacity along the pipe of each drive layout, from the normal forces (docs/model.md
 /// §4): 3-OOD equal torques: 3 mu min N; cascade (Z = track `z`) 4 min(mu N_Z / 2, mu N_X, mu N_Y);
 /// locked or scheduled: each track alone, mu sum N.
@@ -127,6 +131,27 @@ struct CheckResult {
   bool Failed(bool strict) const;
   int Warnings() const;
 };
+
+/// One fitting's verdict at one orientation, from the poses with the body centre in it (a 3-D
+/// view's colours and a GLB node's extras).
+struct FittingVerdict {
+  int index = 0;
+  /// fail: the first failure is in it; unreached: it begins beyond the reach; warn: a check warns
+  /// at one of its poses; else pass (also when the body centre is never in it: `poses` 0).
+  Status status = Status::kPass;
+  int poses = 0;
+  /// The smallest margin over its scale there (fit, stroke, tilt, chassis, traction), its check,
+  /// its margin in the check's unit and where (inf when no pose).
+  CheckKind worst_check = CheckKind::kFit;
+  double worst_margin = 0, worst_normalised = 0, worst_s_mm = 0;
+  bool failure = false;
+  std::string failure_message;
+};
+struct Traversal;
+/// `poses`: the traverse's poses within its reach (an envelope of it); the failure from `t`.
+std::vector<FittingVerdict> PerFitting(const network::Route& route, const robot::Robot& robot,
+                                       const Traversal& t,
+                                       const std::vector<mechanics::PoseState>& poses);
 
 /// `step_mm`: the initial spacing of the search (results do not depend on it).
 CheckResult Check(const network::Route& route, const robot::Robot& robot,

@@ -92,6 +92,18 @@ if [ -z "$junk" ]; then ok export_mesh_extension_xyz_writes_nothing
 else fail export_mesh_extension_xyz_writes_nothing "exit $RC but left [$junk]"; fi
 
 d=$(fresh_dir "tol")
+# The message lists every format, GLB included.
+expect_err export_mesh_extension_lists_glb 2 'allowed: \.ply, \.stl, \.off, \.obj, \.glb'
+run export "$NET" --mesh "$d/OUT.glb" --mu 400
+expect_err export_glb_mu_out_of_range 2 '--mu.*400.*-360, 360'
+run export "$NET" --mesh "$d/OUT.glb" --mu nan
+expect_err export_glb_mu_nan 2 '--mu: "nan" is not a decimal number'
+junk=$(dir_junk "$d")
+if [ -z "$junk" ]; then ok export_glb_bad_mu_writes_nothing; else fail export_glb_bad_mu_writes_nothing "left: $junk"; fi
+run export "$NET" --mesh "$d/OUT.glb" --mu 0
+if [ "$RC" -eq 0 ] && [ "$(head -c 4 "$d/OUT.glb")" = glTF ] && stderr_matches 'wrote .*OUT\.glb: [0-9]+ fittings, [0-9]+ faces.*verdicts at mu 0 deg: (pass|warn|fail)'
+then ok export_glb_written; else fail export_glb_written "$(rc_why 0); $(short "$(stderr_flat)")"; fi
+rm -f "$d/OUT.glb"
 run export "$NET" --mesh "$d/OUT.ply" --centerline "$d/OUT2.csv" --tolerance-mm -1
 # The message must name the option, the bad value and the allowed range [0.001, 50].
 expect_err export_tolerance_negative 2 '--tolerance-mm.*-1.*0\.001.*50'
