@@ -162,6 +162,20 @@ def main():
         secs, mb = timed([cli, "report", *nets, "--out", tmp / "report"])
         row("report (main job)", "six networks, both cores (`report networks/*.json --out DIR`)", secs, 60.0,
             ", %.0f MB" % mb)
+        # The paper page's 3-D view in headless chromium (WebGL on SwiftShader): median of 5 loads.
+        out = subprocess.run(["node", str(ROOT / "bench/page_interactive.mjs"),
+                              str(tmp / "report/mpc3-paper/index.html"), "5"], cwd=ROOT,
+                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, check=True).stdout
+        view = json.loads(out)
+        row("3-D view", "paper page to its first drawn, interactive 3-D view in headless chromium "
+            "(WebGL on the CPU, SwiftShader), median of 5 loads (`bench/page_interactive.mjs`)",
+            view["median_ms"] / 1e3, 2.0, " (best %.2f s)" % (view["best_ms"] / 1e3))
+        glb_route = tmp / "meander1000.json"
+        meander(1000, glb_route)
+        secs, mb = timed([cli, "export", glb_route, "--mesh", tmp / "meander1000.glb"])
+        row("GLB export", "1,000-fitting route (`bench/run_all.py` `meander`): route, bore mesh, the "
+            "traverse and envelope at μ 30, per-fitting verdicts, GLB written (`export --mesh F.glb`)",
+            secs, 2.0, ", %.0f MB, %.1f MB file" % (mb, (tmp / "meander1000.glb").stat().st_size / 1e6))
         largest = ROOT.parent / "shared/data/pcf/stress-export_opps_teste2.pcf"
         if largest.exists():
             secs, _ = timed([cli, "check", largest], repeat=3)

@@ -40,6 +40,13 @@ add_subdirectory(report)
 # Every GLB the tool writes passes the Khronos glTF validator (npm, web/node_modules).
 add_test(NAME glb_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scene3d/glb_validator.sh
   $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+# The report in a real browser: the 3-D view renders and responds, pages fit a phone (heavy: a
+# report and a browser; not under the sanitizers, whose instrumented report adds nothing here).
+if(NOT PIPECLIMB_SANITIZE)
+  add_test(NAME report_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.sh
+    $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(report_browser PROPERTIES LABELS heavy COST 60)
+endif()
 add_test(NAME layer_order COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
 # The multibody engine's tests: a paper traverse each, so label "heavy": not run under the
 # sanitizers, so not built there either.

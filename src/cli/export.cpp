@@ -49,18 +49,18 @@ int RunExport(const ExportOptions& opt) {
                "use a larger --step-mm");
   if (!opt.mesh.empty()) {
     const geometry::Bore& bore = study.bore();
-    const geometry::MeshStats st = bore.RouteStats();
     if (IsGlb(opt.mesh)) {
       // A scene, not just a mesh: each fitting a node coloured by its verdict at --mu, the body
       // path and the first failure (docs/formats.md, "GLB").
       const scene3d::View view = scene3d::GatherView(study, opt.mu_deg);
       scene3d::WriteGlb(study.route(), bore, view, opt.mesh);
       std::cerr << "pipeclimb: wrote " << opt.mesh << ": " << study.network().fittings.size()
-                << " fittings, " << st.faces << " faces, tolerance " << opt.tolerance_mm
+                << " fittings, " << bore.face_count() << " faces, tolerance " << opt.tolerance_mm
                 << " mm; verdicts at mu " << opt.mu_deg
                 << " deg: " << verdicts::ToString(view.orientation.verdict) << "\n";
     } else {
       bore.Write(opt.mesh);
+      const geometry::MeshStats st = bore.RouteStats();
       std::cerr << "pipeclimb: wrote " << opt.mesh << ": " << st.vertices << " vertices, "
                 << st.faces << " faces, " << (st.closed ? "closed" : "NOT closed") << ", "
                 << (st.manifold ? "manifold" : "NOT manifold") << ", tolerance " << opt.tolerance_mm

@@ -22,6 +22,7 @@ struct ReportCmdOptions {
   int jobs = 0;
   double render_mu = 30;
   int frames = 12;
+  bool pdf = false;
 };
 
 void Progress(const std::string& line) { std::cerr << "pipeclimb: " << line << "\n"; }
@@ -35,6 +36,7 @@ int RunReport(const ReportCmdOptions& opt) {
   ro.render_mu_deg = opt.render_mu;
   ro.frames = opt.frames;
   ro.version = PIPECLIMB_VERSION;
+  ro.pdf = opt.pdf;
   robot::Robot robot = LoadRobotOption(opt.robot);
   report::ReportResult res;
   try {
@@ -69,6 +71,9 @@ void SetupReport(CLI::App& app, Runner* run) {
       ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
   sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")
       ->check(Whole(1, 1000));
+  sub->add_flag("--pdf", opt->pdf,
+                "Also report.pdf: a cover (date, version, the inputs' SHA-256) and every page, "
+                "printed by headless chromium and joined by pdfunite");
   sub->callback([opt, run] { *run = [opt] { return RunReport(*opt); }; });
 }
 

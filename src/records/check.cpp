@@ -67,6 +67,19 @@ std::string Place(const verdicts::Verdict& v) {
 }
 }  // namespace
 
+void WritePassBandJson(JsonWriter& w, const std::vector<std::array<double, 2>>& band_deg,
+                       const std::optional<double>& recommended_mu_deg) {
+  w.Key("pass_band_deg").BeginArray();
+  for (const auto& iv : band_deg)
+    w.BeginArray().Value(Round(iv[0], 2)).Value(Round(iv[1], 2)).EndArray();
+  w.EndArray();
+  w.Key("recommended_mu_deg");
+  if (recommended_mu_deg)
+    w.Value(*recommended_mu_deg);
+  else
+    w.Null();
+}
+
 void WriteCheckJson(JsonWriter& w, const CheckRun& c) {
   const network::Network& net = c.route->network();
   const verdicts::CheckResult& r = *c.result;
@@ -102,15 +115,7 @@ void WriteCheckJson(JsonWriter& w, const CheckRun& c) {
         .EndObject();
   }
   w.EndArray();
-  w.Key("pass_band_deg").BeginArray();
-  for (const auto& iv : r.pass_band_deg)
-    w.BeginArray().Value(Round(iv[0], 2)).Value(Round(iv[1], 2)).EndArray();
-  w.EndArray();
-  w.Key("recommended_mu_deg");
-  if (r.recommended_mu_deg)
-    w.Value(*r.recommended_mu_deg);
-  else
-    w.Null();
+  WritePassBandJson(w, r.pass_band_deg, r.recommended_mu_deg);
   w.Field("step_mm", c.step_mm).Field("strict", c.strict);
   w.Key("traverse")
       .BeginObject()

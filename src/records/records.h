@@ -10,7 +10,9 @@
 // has one header row; text is for people.
 #pragma once
 
+#include <array>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -104,6 +106,10 @@ struct CheckRun {
   std::string wall;  ///< "auto" or "mesh"
 };
 void WriteCheckJson(JsonWriter& w, const CheckRun& c);
+/// The keys `pass_band_deg` ([from, to] intervals, 0.01°) and `recommended_mu_deg` (null when
+/// none passes), as check's record has them (the report's index uses the same).
+void WritePassBandJson(JsonWriter& w, const std::vector<std::array<double, 2>>& band_deg,
+                       const std::optional<double>& recommended_mu_deg);
 void WriteCheckText(std::ostream& os, const CheckRun& c);
 /// "PASS", "PARTIAL (2 warnings)", "FAIL": the text's first word.
 std::string CheckHeadline(const CheckRun& c);

@@ -12,6 +12,7 @@
 #include "core/text.h"
 #include "render/render.h"
 #include "report/internal.h"
+#include "scene3d/scene3d.h"
 #include "survey/survey.h"
 #include "verdicts/verdicts.h"
 
@@ -65,6 +66,45 @@ list SpeedRows(const network::Network& net, const kinematics::OrientationPaths& 
     rows.push_back(r);
   }
   return rows;
+}
+
+// The page's 3-D view data (scene3d::WriteViewJson) for the drawn roll, the recommended one and
+// the one that stops soonest (else the one with the smallest margin), made safe inside a
+// <script> element: every '<' is written as \u003c, which JSON reads back as '<'.
+std::string View3dJson(study::Study& study, const verdicts::CheckResult& res, double drawn_mu,
+                       const std::string& glb) {
+  std::vector<double> mus = {drawn_mu};
+  std::vector<std::string> labels = {"μ " + F(drawn_mu, 0) + "° (the pictures' roll)"};
+  auto add = [&](double mu, const std::string& why) {
+    for (double m : mus)
+      if (std::abs(m - mu) < 1e-9) return;
+    mus.push_back(mu);
+    labels.push_back("μ " + F(mu, 1) + "° (" + why + ")");
+  };
+  if (res.recommended_mu_deg) add(*res.recommended_mu_deg, "recommended");
+  const verdicts::Orientation* worst = nullptr;
+  for (const auto& o : res.orientations)
+    if (!worst || o.reach_mm < worst->reach_mm - 1e-9 ||
+        (std::abs(o.reach_mm - worst->reach_mm) <= 1e-9 &&
+         o.min_normalised < worst->min_normalised))
+      worst = &o;
+  if (worst) add(worst->mu_deg, worst->complete ? "smallest margin" : "stops soonest");
+  // Poses about every (traverse / 400), at least every 10 mm: a picture, not a record.
+  const kinematics::Timeline& tl = study.timeline();
+  const double step = std::max(10.0, (tl.end_s_mm - tl.start_s_mm) / 400);
+  std::vector<scene3d::View> views;
+  for (double mu : mus) views.push_back(scene3d::GatherView(study, mu, step));
+  std::ostringstream os;
+  scene3d::WriteViewJson(os, study.route(), study.robot(), study.bore(), views, labels, glb);
+  std::string json = os.str(), out;
+  out.reserve(json.size());
+  for (char c : json) {
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
+  }
+  return out;
 }
 
 }  // namespace
@@ -177,11 +217,39 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     row.verdict_class = overall == "pass" ? (res.Warnings() ? "warn" : "pass")
                                           : (overall == "partial" ? "warn" : "fail");
     row.worst = summary.size() > 1 ? summary[0] + "; " + summary[1] : summary[0];
+    row.overall = overall;
+    row.pass_band_deg = res.pass_band_deg;
+    row.recommended_mu_deg = res.recommended_mu_deg;
+    row.end_mm = res.end_s_mm;
+    for (const auto& o : res.orientations)
+      if (!(o.reach_mm >= row.reach_mm)) {
+        row.reach_mm = o.reach_mm;
+        row.reach_mu_deg = o.mu_deg;
+      }
+    for (const auto& v : res.worst) {
+      const double scale = verdicts::MarginScale(robot, v.check);
+      if (scale <= 0 || !std::isfinite(v.margin) || v.margin / scale >= row.worst_normalised)
+        continue;
+      row.worst_normalised = v.margin / scale;
+      row.worst_check = std::string(v.name());
+      row.worst_margin = v.margin;
+      row.worst_unit = v.unit;
+      row.worst_mu_deg = v.mu_deg;
+      row.worst_index = v.index;
+      row.worst_type = v.type;
+      row.worst_s_mm = v.s_mm;
+    }
     page.set("verdict", row.verdict);
     page.set("verdict_class", row.verdict_class);
     std::string text;
     for (const auto& l : summary) text += (text.empty() ? "" : "\n") + l;
     page.set("verdict_text", text);
+    // The scene in 3-D: bore.glb = `export NET --mesh bore.glb --mu R`.
+    say("glb");
+    const std::string glb =
+        scene3d::GlbBytes(route, study.bore(), scene3d::GatherView(study, opt.render_mu_deg));
+    files::WriteFileAtomic((dir / "bore.glb").string(), glb);
+    page.set("view3d", View3dJson(study, res, opt.render_mu_deg, glb));
     // Pictures, from the study's results.
     say("render");
     render::RenderOptions ro;
@@ -282,6 +350,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     }
   } catch (const InputError& e) {
     row.invalid = true;
+    row.overall = "invalid";
     row.verdict = "INVALID";
     row.verdict_class = "error";
     row.worst = Utf8(e.what());
@@ -292,6 +361,7 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
   } catch (const std::exception& e) {
     // A bug or an exhausted resource: this network's error row and page, never a crash.
     row.internal = true;
+    row.overall = "error";
     row.verdict = "ERROR";
     row.verdict_class = "error";
     row.worst = "internal error: " + Utf8(e.what());

@@ -19,6 +19,9 @@ struct ReportOptions {
   double render_mu_deg = 30;              ///< of the pictures, the simulations and the envelope
   int frames = 12;
   std::string version;
+  /// Also report.pdf: the pages printed by headless Chromium after a cover page (date, version,
+  /// the inputs' SHA-256), joined by pdfunite (docs/formats.md, "The report").
+  bool pdf = false;
 };
 
 struct ReportResult {

@@ -1,5 +1,6 @@
 #include "scene3d/scene3d.h"
 
+#include <openssl/evp.h>
 #include <tiny_gltf.h>
 
 #include <algorithm>
@@ -156,23 +157,13 @@ Vec3 SceneOrigin(const geometry::Bore& bore) {
 }
 
 std::string Base64(std::string_view in) {
-  static constexpr char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((in.size() + 2) / 3 * 4);
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const uint32_t n = (uint8_t(in[i]) << 16) | (uint8_t(in[i + 1]) << 8) | uint8_t(in[i + 2]);
-    for (int k = 18; k >= 0; k -= 6) out += kAlphabet[(n >> k) & 63];
-  }
-  if (i < in.size()) {
-    uint32_t n = uint8_t(in[i]) << 16;
-    if (i + 1 < in.size()) n |= uint8_t(in[i + 1]) << 8;
-    out += kAlphabet[(n >> 18) & 63];
-    out += kAlphabet[(n >> 12) & 63];
-    out += i + 1 < in.size() ? kAlphabet[(n >> 6) & 63] : '=';
-    out += '=';
-  }
+  // OpenSSL's encoder (RFC 4648, padded, no line breaks).
+  std::string out(4 * ((in.size() + 2) / 3) + 1, '\0');
+  const int n = EVP_EncodeBlock(reinterpret_cast<unsigned char*>(out.data()),
+                                reinterpret_cast<const unsigned char*>(in.data()),
+                                static_cast<int>(in.size()));
+  PC_DEMAND(n >= 0, "OpenSSL encodes base64");
+  out.resize(static_cast<size_t>(n));
   return out;
 }
 
@@ -296,7 +287,9 @@ void WriteViewJson(std::ostream& os, const network::Route& route, const robot::R
   w.EndObject();
 }
 
-std::string GlbBytes(const network::Route& route, const geometry::Bore& bore, const View& view) {
+namespace {
+void WriteGlbTo(std::ostream& out, const network::Route& route, const geometry::Bore& bore,
+                const View& view) {
   const geometry::TriangleMesh& mesh = bore.RouteMesh();
   const auto& fittings = route.network().fittings;
   PC_DEMAND(view.fittings.size() == fittings.size(), "a verdict for every fitting of the route");
@@ -306,6 +299,8 @@ std::string GlbBytes(const network::Route& route, const geometry::Bore& bore, co
   m.asset.version = "2.0";
   m.asset.generator = "pipeclimb (tinygltf)";
   m.buffers.resize(1);
+  // Positions (12 bytes a vertex, a few shared between fittings) and indices (12 a face).
+  m.buffers[0].data.reserve(mesh.vertices.size() * 13 + mesh.faces.size() * 12 + 4096);
 
   // Materials as they are first used (an unused one is a validator notice): one per verdict.
   int material[4] = {-1, -1, -1, -1};
@@ -341,6 +336,12 @@ std::string GlbBytes(const network::Route& route, const geometry::Bore& bore, co
 
   // One node per fitting: its faces of the route mesh, re-indexed.
   std::vector<std::vector<uint32_t>> faces_of(fittings.size());
+  {
+    std::vector<size_t> count(fittings.size(), 0);
+    for (int fit : mesh.face_fitting)
+      if (fit >= 0 && fit < static_cast<int>(count.size())) ++count[fit];
+    for (size_t i = 0; i < count.size(); ++i) faces_of[i].reserve(3 * count[i]);
+  }
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const int fit = mesh.face_fitting[f];
     PC_DEMAND(fit >= 0 && fit < static_cast<int>(fittings.size()), "face of a route fitting");
@@ -451,15 +452,23 @@ std::string GlbBytes(const network::Route& route, const geometry::Bore& bore, co
   m.scenes.push_back(scene);
   m.defaultScene = 0;
 
-  std::ostringstream os;
   tinygltf::TinyGLTF writer;
-  PC_DEMAND(writer.WriteGltfSceneToStream(&m, os, false, true), "tinygltf writes the GLB");
+  PC_DEMAND(writer.WriteGltfSceneToStream(&m, out, false, true), "tinygltf writes the GLB");
+}
+}  // namespace
+
+std::string GlbBytes(const network::Route& route, const geometry::Bore& bore, const View& view) {
+  std::ostringstream os;
+  WriteGlbTo(os, route, bore, view);
   return os.str();
 }
 
 void WriteGlb(const network::Route& route, const geometry::Bore& bore, const View& view,
               const std::string& path) {
-  files::WriteFileAtomic(path, GlbBytes(route, bore, view));
+  // Streamed into the file: a 1,000-fitting route's GLB is ~70 MB.
+  files::AtomicFile file(path);
+  WriteGlbTo(file.out(), route, bore, view);
+  file.Commit();
 }
 
 }  // namespace pipeclimb::scene3d

@@ -46,6 +46,7 @@ def network(path):
 COMMANDS = {
     "export": (["export", "NET", "--centerline", "OUT/c.csv", "--mesh", "OUT/m.ply"],
                ["--tolerance-mm", "--step-mm"]),
+    "export-glb": (["export", "NET", "--mesh", "OUT/m.glb"], ["--mu", "--tolerance-mm"]),
     "paths": (["paths", "NET", "--json"], ["--sweep", "--mu"]),
     "envelope": (["envelope", "NET", "--json"], ["--step-mm", "--sweep", "--tolerance-mm", "--mu"]),
     "check": (["check", "NET", "--json"], ["--step-mm", "--sweep", "--jobs", "--tolerance-mm", "--mu"]),

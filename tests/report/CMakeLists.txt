@@ -1,5 +1,7 @@
 add_test(NAME report_html COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
 add_test(NAME report_equals_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_records_test.sh $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
-set_tests_properties(report_html report_equals_cli PROPERTIES LABELS heavy)
+add_test(NAME report_pdf COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_pdf_test.sh $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_html report_equals_cli report_pdf PROPERTIES LABELS heavy)
+set_tests_properties(report_pdf PROPERTIES COST 60)
 set_tests_properties(report_html PROPERTIES COST 250)
 set_tests_properties(report_equals_cli PROPERTIES COST 100)

@@ -38,10 +38,43 @@ for net in "${NETS[@]}"; do
   elif [ -e "$d/survey.json" ] || grep -q 'id="survey"' "$d/index.html"; then
     fail "$slug/no_survey" "a network file's page has a survey"
   else ok "$slug/no_survey"; fi
+  run export "$net" --mesh "$TMP/bore.glb" --mu 30
+  if [ "$RC" -eq 0 ] && cmp -s "$TMP/bore.glb" "$d/bore.glb"; then ok "$slug/bore.glb"
+  else fail "$slug/bore.glb" "differs from \`pipeclimb export $net --mesh F.glb --mu 30\`"; fi
   run export "$net" --mesh "$TMP/bore.ply"
   if [ "$RC" -eq 0 ] && cmp -s "$TMP/bore.ply" "$d/bore.ply"; then ok "$slug/bore.ply"
   else fail "$slug/bore.ply" "differs from \`pipeclimb export $net --mesh F.ply\`"; fi
 done
+# Every GLB of the report passes the Khronos validator.
+if node "$SRC/tests/scene3d/validate_glb.mjs" "$TMP"/rep/*/bore.glb >"$TMP/validator.txt"; then ok report_glb_valid
+else fail report_glb_valid "$(grep -v '^ok' "$TMP/validator.txt" | head -3)"; fi
+# index.json and index.csv: one record per network, its numbers those of check.json.
+if python3 - "$TMP/rep" <<'PY' >"$TMP/index.txt" 2>&1; then ok index_records; else fail index_records "$(head -3 "$TMP/index.txt")"; fi
+import csv, json, sys, pathlib
+rep = pathlib.Path(sys.argv[1])
+index = json.load(open(rep / "index.json"))
+rows = list(csv.DictReader(open(rep / "index.csv", newline="")))
+assert index["format"] == "pipeclimb-report-index/1", index["format"]
+assert len(index["networks"]) == len(rows) == 3, (len(index["networks"]), len(rows))
+for rec, row in zip(index["networks"], rows):
+    check = json.load(open(rep / rec["slug"] / "check.json"))
+    assert rec["overall"] == check["verdict"] == row["overall"], (rec["slug"], rec["overall"], check["verdict"])
+    assert rec["pass_band_deg"] == check["pass_band_deg"], rec["slug"]
+    assert rec["recommended_mu_deg"] == check["recommended_mu_deg"], rec["slug"]
+    reaches = [(o["reach_mm"], o["mu_deg"]) for o in check["orientations"]]
+    shortest = min(reaches)
+    assert abs(rec["shortest_reach"]["s_mm"] - shortest[0]) <= 0.005 + 1e-9, (rec["slug"], rec["shortest_reach"], shortest)
+    assert abs(float(row["shortest_reach_s_mm"]) - shortest[0]) < 0.01, row
+    assert abs(rec["shortest_reach"]["end_s_mm"] - check["traverse"]["end_s_mm"]) <= 0.005 + 1e-9, rec["slug"]
+    # The worst margin is one of check's worst places, the smallest over its scale.
+    w = rec["worst_margin"]
+    if w:
+        place = [c for c in check["checks"] if c["name"] == w["check"]]
+        assert place and abs(place[0]["margin"] - w["margin"]) <= 5e-5 + 1e-12, (rec["slug"], w, place)
+        assert place[0]["where"]["index"] == w["index"], (rec["slug"], w, place)
+        assert row["worst_check"] == w["check"] and row["worst_index"] == str(w["index"]), row
+print("index: %d records agree with check.json" % len(rows))
+PY
 # The paper's comparison is chosen by the route, not the file name: a copy under another name.
 cp "$SRC/networks/mpc3-paper.json" "$TMP/renamed-copy.json"
 run report "$TMP/renamed-copy.json" --out "$TMP/rep2" --frames 2

@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "study/study.h"
 #include "support/test_networks.h"
@@ -146,4 +148,45 @@ TEST_CASE("A GLB marks the first failure, the fitting it is in and those not rea
     else
       CHECK((verdict == "pass" || verdict == "warn"));
   }
+}
+
+TEST_CASE("The 3-D view's data holds the study's poses and the GLB", "[scene3d]") {
+  study::Study study(testing::SourcePath("networks/tee-run-cap-nps10.json"), robot::DefaultRobot());
+  const scene3d::View view = scene3d::GatherView(study, 30, 50);
+  const std::string glb = scene3d::GlbBytes(study.route(), study.bore(), view);
+  std::ostringstream os;
+  scene3d::WriteViewJson(os, study.route(), study.robot(), study.bore(), {view}, {"mu 30"}, glb);
+  const nlohmann::json j = nlohmann::json::parse(os.str());
+  CHECK(j["format"] == "pipeclimb-view3d/1");
+  const auto& o = j["orientations"][0];
+  const auto& poses = o["poses"];
+  REQUIRE(poses["s"].size() == view.poses.size());
+  const Eigen::Vector3d origin(j["origin_mm"][0], j["origin_mm"][1], j["origin_mm"][2]);
+  const robot::Robot& rb = study.robot();
+  for (size_t k = 0; k < view.poses.size(); ++k) {
+    const auto& p = view.poses[k];
+    CHECK(poses["s"][k].get<double>() == Approx(p.s).margin(0.006));
+    for (int a = 0; a < 3; ++a)
+      CHECK(poses["c"][k][a].get<double>() + origin[a] == Approx(p.center_W[a]).margin(0.006));
+    // Each track drawn as a straight bar through its ends: at the linkages it is at the pose's
+    // compressions (rho = free radius - c), within the stroke.
+    const double half = 0.5 * rb.module_length_mm;
+    const double xr = rb.linkage_offsets_mm[0], xf = rb.linkage_offsets_mm[1];
+    for (int m = 0; m < 3; ++m) {
+      const double r0 = poses["rho"][k][m][0], r1 = poses["rho"][k][m][1];
+      auto at = [&](double x) { return r0 + (r1 - r0) * (x + half) / (2 * half); };
+      CHECK(at(xr) == Approx(rb.free_radius_mm - p.modules[m].c_rear).margin(0.02));
+      CHECK(at(xf) == Approx(rb.free_radius_mm - p.modules[m].c_front).margin(0.02));
+      CHECK(at(xr) >= rb.free_radius_mm - rb.stroke_mm - 0.02);
+      CHECK(at(xf) <= rb.free_radius_mm + 0.02);
+    }
+  }
+  // The robot stops in the tee: the failure, and the last pose is the failing one.
+  REQUIRE(o["failure"].is_object());
+  CHECK(o["failure"]["check"] == std::string(view.orientation.first_failure->name()));
+  CHECK(poses["s"].back().get<double>() ==
+        Approx(view.orientation.first_failure->s_mm).margin(0.006));
+  CHECK(o["fittings"].size() == study.network().fittings.size());
+  // The embedded GLB is the page's bore.glb, base64 (4 characters for every 3 bytes).
+  CHECK(j["glb_base64"].get<std::string>().size() == 4 * ((glb.size() + 2) / 3));
 }
