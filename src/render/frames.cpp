@@ -2,11 +2,13 @@
 // only, never libGL: frames would come out black).
 #include <GL/gl.h>
 #include <GL/osmesa.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <mutex>
 #include <opencv2/freetype.hpp>
@@ -15,9 +17,11 @@
 #include <opencv2/videoio.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "core/errors.h"
 #include "core/format.h"
+#include "core/palette.h"
 #include "core/units.h"
 #include "kinematics/paths.h"
 #include "render/chart.h"
@@ -26,6 +30,39 @@
 
 namespace pipeclimb::render {
 namespace {
+
+// OpenCV's FFmpeg writer prints "OpenCV: FFMPEG: tag 0x30385056/'VP80' is not supported with codec
+// id 139 and format 'webm / WebM'" (and a "fallback" line) on stderr with fprintf whenever it opens
+// a WebM writer: it looks the fourcc up in tables that WebM does not use, although the video is
+// fine. While it opens, stderr goes to a temporary file; those lines are dropped and anything
+// else written meanwhile (another thread's message) is passed on, in order.
+void OpenWebmQuietly(cv::VideoWriter& video, const std::string& path, double fps, cv::Size size) {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  const int fourcc = cv::VideoWriter::fourcc('V', 'P', '8', '0');
+  std::fflush(stderr);
+  FILE* tmp = std::tmpfile();
+  const int saved = tmp ? ::dup(STDERR_FILENO) : -1;
+  if (saved < 0 || ::dup2(::fileno(tmp), STDERR_FILENO) < 0) {
+    if (saved >= 0) ::close(saved);
+    if (tmp) std::fclose(tmp);
+    video.open(path, fourcc, fps, size);
+    return;
+  }
+  video.open(path, fourcc, fps, size);
+  std::fflush(stderr);
+  ::dup2(saved, STDERR_FILENO);
+  ::close(saved);
+  std::rewind(tmp);
+  char line[4096];
+  while (std::fgets(line, sizeof line, tmp)) {
+    const std::string l(line);
+    if (l.rfind("OpenCV: FFMPEG: tag ", 0) == 0 || l.rfind("OpenCV: FFMPEG: fallback", 0) == 0)
+      continue;
+    std::fputs(line, stderr);
+  }
+  std::fclose(tmp);
+}
 
 using network::Vec3;
 
@@ -295,6 +332,69 @@ ImageStats ReadImageStats(const std::string& path,
   return st;
 }
 
+namespace {
+
+cv::Scalar Bgr(const std::array<uint8_t, 3>& c) { return cv::Scalar(c[2], c[1], c[0]); }
+
+// A scale bar at the bottom left: 1, 2 or 5 x 10^k mm, about a fifth of the picture's width at
+// the scene's centre, for a camera that sees 2 x `radius` x 1.05 mm of height there.
+void DrawScaleBar(cv::Mat& img, cv::freetype::FreeType2& ft, double radius) {
+  const int width = img.cols, height = img.rows;
+  const double mm_per_px = 2 * radius * 1.05 / height;
+  const double want = 0.2 * width * mm_per_px, unit = std::pow(10, std::floor(std::log10(want)));
+  const double len = want / unit >= 5 ? 5 * unit : want / unit >= 2 ? 2 * unit : unit;
+  const int px = static_cast<int>(len / mm_per_px);
+  const int x0 = 20, y0 = height - 24;
+  cv::line(img, {x0, y0}, {x0 + px, y0}, cv::Scalar(0, 0, 0), 2);
+  cv::line(img, {x0, y0 - 6}, {x0, y0 + 6}, cv::Scalar(0, 0, 0), 2);
+  cv::line(img, {x0 + px, y0 - 6}, {x0 + px, y0 + 6}, cv::Scalar(0, 0, 0), 2);
+  ft.putText(img,
+             len >= 1000 ? format::Fixed(len / 1000, 0) + " m (at the centre)"
+                         : format::Fixed(len, 0) + " mm (at the centre)",
+             {x0 + px + 10, y0 + 6}, 15, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+}
+
+// Labels that never cover one another: Place() puts a boxed label beside its point, moving it up
+// or down (with a leader line) when `move`, else refusing it when it would cover one placed.
+class Labels {
+ public:
+  Labels(cv::Mat& img, cv::freetype::FreeType2& ft) : img_(img), ft_(ft) {}
+  bool Place(const cv::Point& p, const std::string& text, const cv::Scalar& color, int size,
+             bool move) {
+    if (p.x < 0 || p.y < 0 || p.x >= img_.cols || p.y >= img_.rows) return false;
+    int base = 0;
+    const cv::Size sz = ft_.getTextSize(text, size, -1, &base);
+    cv::Rect box(p.x + 8, p.y - sz.height - 6, sz.width + 8, sz.height + 10);
+    if (box.x + box.width > img_.cols) box.x = std::max(0, p.x - 8 - box.width);  // to the left
+    auto hit = [&] {
+      return box.y < 0 || box.y + box.height > img_.rows ||
+             std::any_of(placed_.begin(), placed_.end(),
+                         [&](const cv::Rect& o) { return (o & box).area() > 0; });
+    };
+    for (int k = 1; hit(); ++k) {
+      if (!move || k >= 40) return false;
+      const int dy = (k + 1) / 2 * (box.height + 2) * (k % 2 ? 1 : -1);
+      box.y = p.y - sz.height - 6 + dy;
+    }
+    placed_.push_back(box);
+    if (std::abs(box.y + box.height / 2 - p.y) > box.height)
+      cv::line(img_, p, {box.x, box.y + box.height / 2}, color, 1, cv::LINE_AA);
+    cv::rectangle(img_, box, cv::Scalar(255, 255, 255), cv::FILLED);
+    cv::rectangle(img_, box, color, 1);
+    ft_.putText(img_, text, {box.x + 3, box.y + sz.height + 4}, size, color, -1, cv::LINE_AA, true);
+    return true;
+  }
+  /// Keeps a region free (a legend, a marker).
+  void Reserve(const cv::Rect& r) { placed_.push_back(r); }
+
+ private:
+  cv::Mat& img_;
+  cv::freetype::FreeType2& ft_;
+  std::vector<cv::Rect> placed_;
+};
+
+}  // namespace
+
 VideoInfo ReadVideoInfo(const std::string& path) {
   cv::VideoCapture cap(path);
   if (!cap.isOpened()) throw std::runtime_error("cannot open the video " + path);
@@ -337,23 +437,47 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
       std::vector<Mesh3> scene = {solid};
       for (auto& m : RobotMeshes(route, robot, sc.start, opt.mu_deg)) scene.push_back(m);
       cv::Mat img = gl.Render(scene, cam);
-      for (const auto& g : route.fittings()) {
-        network::Pose mid = route.At(0.5 * (g.s0 + g.s1));
-        cv::Point p = gl.Project(mid.p);
-        if (p.x < 0 || p.y < 0 || p.x >= opt.width || p.y >= opt.height) continue;
-        std::string label =
-            std::to_string(g.index) + " " + route.network().fittings[g.index].Describe();
-        int base = 0;
-        cv::Size sz = ft->getTextSize(label, 16, -1, &base);
-        cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4},
-                      cv::Scalar(255, 255, 255), cv::FILLED);
-        cv::rectangle(img, {p.x + 6, p.y - sz.height - 6}, {p.x + 12 + sz.width, p.y + 4},
-                      cv::Scalar(120, 120, 120), 1);
-        cv::circle(img, p, 4, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
-        ft->putText(img, label, {p.x + 9, p.y}, 16, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
+      Labels labels(img, *ft);
+      labels.Reserve({0, 0, opt.width, 48});                    // the title
+      labels.Reserve({0, opt.height - 44, opt.width / 2, 44});  // the scale bar
+      // Where the robot stops at this roll, first: a red marker and its label.
+      const cv::Scalar fail = Bgr(palette::VerdictColor("fail"));
+      if (sc.stop) {
+        const cv::Point p = gl.Project(sc.stop->center_W);
+        cv::circle(img, p, 11, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+        cv::circle(img, p, 8, fail, cv::FILLED, cv::LINE_AA);
+        labels.Place(p, sc.stop_label + " (μ " + format::Fixed(opt.mu_deg, 0) + "°)", fail, 17,
+                     true);
+        labels.Reserve({p.x - 12, p.y - 12, 24, 24});
+      }
+      // The fittings that matter are named (every fitting but a straight pipe), the others
+      // numbered; a label that would cover another is left out, so nothing piles up.
+      std::vector<int> order;
+      for (const auto& g : route.fittings()) order.push_back(g.index);
+      std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+        auto rank = [&](int i) {
+          return i == sc.stop_fitting                                                ? 0
+                 : route.network().fittings[i].type() != network::FittingType::kPipe ? 1
+                                                                                     : 2;
+        };
+        return rank(a) < rank(b);
+      });
+      for (int i : order) {
+        const auto& g = route.fittings()[i];
+        const cv::Point p = gl.Project(route.At(0.5 * (g.s0 + g.s1)).p);
+        const network::Fitting& f = route.network().fittings[i];
+        const bool named = f.type() != network::FittingType::kPipe || i == sc.stop_fitting;
+        const bool ok = named && labels.Place(p, std::to_string(i) + " " + f.Describe(),
+                                              cv::Scalar(60, 60, 60), 15, false);
+        if (!ok && !labels.Place(p, std::to_string(i), cv::Scalar(90, 90, 90), 13, false)) continue;
+        cv::circle(img, p, 3, cv::Scalar(0, 0, 0), cv::FILLED, cv::LINE_AA);
       }
       ft->putText(img, route.network().name, {20, 36}, 24, cv::Scalar(0, 0, 0), -1, cv::LINE_AA,
                   true);
+      {
+        auto [blo, bhi] = route.Bounds();
+        DrawScaleBar(img, *ft, 0.5 * (bhi - blo).norm());
+      }
       WritePng(img, dir / "overview.png");
       out.files.push_back("overview.png");
     }
@@ -363,8 +487,7 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
       cv::VideoWriter video;
       const fs::path vid = dir / "traverse.webm";
       if (opt.video) {
-        video.open(vid.string(), cv::VideoWriter::fourcc('V', 'P', '8', '0'), 8,
-                   cv::Size(opt.width, opt.height));
+        OpenWebmQuietly(video, vid.string(), 8, cv::Size(opt.width, opt.height));
         if (!video.isOpened())
           throw OutputError("cannot open a VP8 WebM writer for " + vid.string());
       }
@@ -428,7 +551,6 @@ namespace {
 std::array<float, 4> Rgba(const std::array<uint8_t, 3>& c) {
   return {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1};
 }
-cv::Scalar Bgr(const std::array<uint8_t, 3>& c) { return cv::Scalar(c[2], c[1], c[0]); }
 
 // A tube of radius r along a -> b (open ends), 12 sides.
 void AddTube(Mesh3& m, const Vec3& a, const Vec3& b, double r) {
@@ -526,25 +648,9 @@ void WriteSurveyOverview(const survey::Result& r, const std::string& path, int w
     for (const auto& sp : spots) spot_px.push_back(gl.Project(sp.p));
   }
   // Labels beside their point; one that would cover another moves up or down, with a leader.
-  std::vector<cv::Rect> placed;
+  Labels labels(img, *ft);
   auto label = [&](const cv::Point& p, const std::string& text, const cv::Scalar& color) {
-    if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height) return;
-    int base = 0;
-    const cv::Size sz = ft->getTextSize(text, 15, -1, &base);
-    cv::Rect box(p.x + 10, p.y - sz.height - 6, sz.width + 8, sz.height + 10);
-    for (int k = 1; k < 40; ++k) {
-      const bool hit = std::any_of(placed.begin(), placed.end(),
-                                   [&](const cv::Rect& o) { return (o & box).area() > 0; });
-      if (!hit) break;
-      const int dy = (k + 1) / 2 * (box.height + 2) * (k % 2 ? 1 : -1);
-      box.y = p.y - sz.height - 6 + dy;
-    }
-    placed.push_back(box);
-    if (std::abs(box.y + box.height / 2 - p.y) > box.height)
-      cv::line(img, p, {box.x, box.y + box.height / 2}, color, 1, cv::LINE_AA);
-    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
-    cv::rectangle(img, box, color, 1);
-    ft->putText(img, text, {box.x + 3, box.y + sz.height + 4}, 15, color, -1, cv::LINE_AA, true);
+    labels.Place(p, text, color, 15, true);
   };
   for (size_t i = 0; i < launch_px.size(); ++i)
     label(launch_px[i], "L" + std::to_string(i + 1), Bgr(LaunchColor()));
@@ -570,21 +676,7 @@ void WriteSurveyOverview(const survey::Result& r, const std::string& path, int w
     ft->putText(img, text, {46, y + 15}, 15, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
     y += 26;
   }
-  // A scale bar: 1, 2 or 5 x 10^k mm, about a fifth of the picture's width at the scene's centre.
-  {
-    const double mm_per_px = 2 * radius * 1.05 / height;  // the camera's view at the centre
-    double want = 0.2 * width * mm_per_px, unit = std::pow(10, std::floor(std::log10(want)));
-    const double len = want / unit >= 5 ? 5 * unit : want / unit >= 2 ? 2 * unit : unit;
-    const int px = static_cast<int>(len / mm_per_px);
-    const int x0 = 20, y0 = height - 24;
-    cv::line(img, {x0, y0}, {x0 + px, y0}, cv::Scalar(0, 0, 0), 2);
-    cv::line(img, {x0, y0 - 6}, {x0, y0 + 6}, cv::Scalar(0, 0, 0), 2);
-    cv::line(img, {x0 + px, y0 - 6}, {x0 + px, y0 + 6}, cv::Scalar(0, 0, 0), 2);
-    ft->putText(img,
-                len >= 1000 ? format::Fixed(len / 1000, 0) + " m (at the centre)"
-                            : format::Fixed(len, 0) + " mm (at the centre)",
-                {x0 + px + 10, y0 + 6}, 15, cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
-  }
+  DrawScaleBar(img, *ft, radius);
   WritePng(img, path);
 }
 

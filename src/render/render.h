@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,11 @@ struct Scene {
   const robot::Robot* robot = nullptr;
   const geometry::Bore* bore = nullptr;
   kinematics::Timeline timeline;
-  mechanics::PoseState start;                ///< the robot in the overview
+  mechanics::PoseState start;  ///< the robot in the overview
+  /// Where the robot stops at the pictures' roll (its first failure), marked on the overview.
+  std::optional<mechanics::PoseState> stop;
+  std::string stop_label;  ///< "stops: contact, route[7] tee, s = 13717.76 mm"
+  int stop_fitting = -1;
   std::vector<mechanics::PoseState> frames;  ///< one pose per frame, along the traverse
   mechanics::OrientationEnvelope envelope;   ///< compression and margins along s
   /// The drives of the speed and slip charts, in the order 3ood, cascade, locked, scheduled.

@@ -1,6 +1,7 @@
 // The scene of the pictures, asked of the study: every number in a picture is a study's result.
 #include <algorithm>
 
+#include "core/format.h"
 #include "render/render.h"
 #include "study/study.h"
 
@@ -19,7 +20,21 @@ Scene GatherScene(study::Study& study, const RenderOptions& opt) {
   sc.robot = &study.robot();
   sc.bore = &study.bore();
   sc.timeline = study.timeline();
-  if (opt.overview) sc.start = study.Poses(opt.mu_deg, {sc.timeline.start_s_mm}).poses.front();
+  if (opt.overview) {
+    sc.start = study.Poses(opt.mu_deg, {sc.timeline.start_s_mm}).poses.front();
+    const verdicts::Traversal& t = study.Traverse(opt.mu_deg);
+    if (t.failure_pose) {
+      sc.stop = *t.failure_pose;
+      sc.stop_fitting = t.failure_pose->fitting;
+      const auto& fits = study.network().fittings;
+      sc.stop_label = "stops: " + std::string(verdicts::ToString(t.failure)) + ", route[" +
+                      std::to_string(sc.stop_fitting) + "] " +
+                      (sc.stop_fitting >= 0 && sc.stop_fitting < static_cast<int>(fits.size())
+                           ? std::string(network::ToString(fits[sc.stop_fitting].type()))
+                           : std::string()) +
+                      ", s = " + format::Fixed(t.failure_pose->s, 0) + " mm";
+    }
+  }
   if (opt.frame_images || opt.video) {
     // Past the first failure the robot stays where it stopped: no frame shows it further on.
     const verdicts::Traversal& t = study.Traverse(opt.mu_deg);

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 
+#include "core/palette.h"
 #include "render/chart.h"
 #include "study/study.h"
 #include "support/test_networks.h"
@@ -59,6 +60,37 @@ TEST_CASE("render writes an overview, frames, a video and charts with content", 
     for (long n : c.color_pixels) CHECK(n > 200);  // every track's series is drawn in its colour
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("The overview marks where the robot stops, and only then", "[render]") {
+  // In the fail colour: a marker and its label where the traverse at the pictures' roll stops
+  // (tee-run-cap at mu 30 stops in its tee); none for the paper network, which it passes.
+  const std::vector<std::array<uint8_t, 3>> fail = {palette::VerdictColor("fail")};
+  auto red = [&](const std::string& net, bool* stops) {
+    study::Study study(pipeclimb::testing::SourcePath(net), robot::DefaultRobot());
+    const auto dir = std::filesystem::temp_directory_path() / "pipeclimb_overview_stop_test";
+    std::filesystem::remove_all(dir);
+    render::RenderOptions o;
+    o.mu_deg = 30;
+    o.width = 960;
+    o.height = 540;
+    o.out_dir = dir.string();
+    o.frame_images = o.video = o.charts = false;
+    const render::Scene scene = render::GatherScene(study, o);
+    *stops = scene.stop.has_value();
+    render::RenderNetwork(scene, o);
+    const long n =
+        render::ReadImageStats((dir / "overview.png").string(), fail, 20).color_pixels[0];
+    std::filesystem::remove_all(dir);
+    return n;
+  };
+  bool stops = false;
+  const long tee = red("networks/tee-run-cap-nps10.json", &stops);
+  CHECK(stops);
+  CHECK(tee > 150);  // the marker (a disc of radius 8 px: ~200 px) and its label's text and frame
+  const long paper = red("networks/mpc3-paper.json", &stops);
+  CHECK_FALSE(stops);
+  CHECK(paper < 20);
 }
 
 TEST_CASE("Nice ticks", "[render]") {
