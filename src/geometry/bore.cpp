@@ -5,6 +5,7 @@
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/STL.h>
 #include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -615,12 +616,14 @@ void Bore::Write(const std::string& path) const {
   }
   std::string ext = std::filesystem::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  // Binary STL stores float32, which merges the corefined tee's close vertices: STL is written
-  // as ASCII with full precision; PLY stays binary (doubles).
+  // Binary where the format has it: PLY with doubles, STL with float32 (its format: 50 bytes a
+  // triangle, a fifth of the ASCII file; a reader that merges equal points may join a corefined
+  // tee's vertices closer than float32 resolves; PLY keeps them apart). OFF and OBJ are text.
   files::AtomicFile file(path);
   std::ostream& os = file.out();
   os.precision(17);
-  const auto np = CGAL::parameters::stream_precision(17).use_binary_mode(ext != ".stl");
+  const auto np = CGAL::parameters::stream_precision(17).use_binary_mode(true);
+  if (ext == ".stl") CGAL::IO::set_binary_mode(os);  // CGAL's STL stream writer asks the stream
   bool ok = ext == ".ply"   ? CGAL::IO::write_PLY(os, out, np)
             : ext == ".stl" ? CGAL::IO::write_STL(os, out, np)
             : ext == ".off" ? CGAL::IO::write_OFF(os, out, np)
@@ -630,6 +633,27 @@ void Bore::Write(const std::string& path) const {
 }
 
 MeshStats Bore::ReadStats(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".stl") {
+    // STL is a triangle soup (float32 in binary): read as one and measured as one, since points
+    // that float32 made equal cannot always be joined into a mesh again.
+    std::vector<Point> points;
+    std::vector<std::array<std::size_t, 3>> tris;
+    if (!CGAL::IO::read_STL(path, points, tris, CGAL::parameters::verbose(false)))
+      throw InputError(path, {}, "", "cannot read an STL triangle soup from the file");
+    MeshStats st;
+    st.vertices = points.size();
+    st.faces = tris.size();
+    for (const auto& t : tris) {
+      const Vec3 a(points[t[0]].x(), points[t[0]].y(), points[t[0]].z());
+      const Vec3 b(points[t[1]].x(), points[t[1]].y(), points[t[1]].z());
+      const Vec3 c(points[t[2]].x(), points[t[2]].y(), points[t[2]].z());
+      st.volume_mm3 += a.dot(b.cross(c)) / 6;
+      st.area_mm2 += 0.5 * (b - a).cross(c - a).norm();
+    }
+    return st;
+  }
   Mesh m;
   if (!CGAL::IO::read_polygon_mesh(path, m))
     throw InputError(path, {}, "", "cannot read a mesh from the file");

@@ -94,7 +94,8 @@ class Bore {
 
   /// Is the extension a mesh format Write() supports? Fills `allowed` with the list.
   static bool SupportedMeshPath(const std::string& path, std::string* allowed);
-  /// Reads a mesh file back (for tests and `export` checks).
+  /// Reads a mesh file back (for tests and `export` checks); STL as a triangle soup (its closed
+  /// and manifold are then not known: false).
   static MeshStats ReadStats(const std::string& path);
 
  private:

@@ -48,6 +48,23 @@ void WriteNetworkCharts(const Scene& sc, const RenderOptions& opt, RenderOutputs
     }
     comp.series.push_back(sr);
   }
+  // The limit the stroke check judges against, as a dashed line across the route.
+  auto limit_line = [&](const std::string& name, double y) {
+    Series l;
+    l.name = name;
+    l.rgb = {110, 119, 129};  // grey, dashed: a limit, not a result
+    l.dashed = true;
+    const double s0 = env.poses.empty() ? tl.start_s_mm : env.poses.front().s;
+    const double s1 = env.poses.empty() ? tl.end_s_mm : env.poses.back().s;
+    // Points every 1/240 of the span: the chart dashes a series by its segments.
+    for (int k = 0; k <= 240; ++k) {
+      l.x.push_back(s0 + (s1 - s0) * k / 240);
+      l.y.push_back(y);
+    }
+    return l;
+  };
+  comp.series.push_back(limit_line(
+      "stroke limit c_max = " + format::Fixed(robot.stroke_mm, 1) + " mm", robot.stroke_mm));
   std::vector<std::pair<std::string, ChartSpec>> charts;
   charts.push_back({"compression", comp});
   // Track speeds and slip vs time for every drive layout (Fig. 10 for any route).
@@ -113,7 +130,7 @@ void WriteNetworkCharts(const Scene& sc, const RenderOptions& opt, RenderOutputs
       chassis.x.push_back(p.s);
       chassis.y.push_back(verdicts::ChassisMargin(robot, p));
     }
-    margins.series = {fit, stroke, chassis};
+    margins.series = {fit, stroke, chassis, limit_line("0: fails below", 0.0)};
   }
   charts.push_back({"margins", margins});
   // Speed ratio in the widest bend and path length vs orientation over one period.
