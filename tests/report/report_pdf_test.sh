@@ -6,7 +6,8 @@
 set -u
 source "$(dirname -- "${BASH_SOURCE[0]}")/../cli/lib.sh" "$@"
 
-NETS=(networks/mpc3-paper.json networks/too-small-nps8.json)
+# Not the paper network: its page runs three multibody simulations, which this test does not need.
+NETS=(networks/tee-run-cap-nps10.json networks/too-small-nps8.json)
 run -t 300 report "${NETS[@]}" --out "$TMP/rep" --frames 2 --pdf
 pdf="$TMP/rep/report.pdf"
 if [ "$RC" -gt 1 ] || [ ! -s "$pdf" ]; then fail report_pdf_written "$(rc_why 1); $(stderr_flat | cut -c1-300)"; finish; fi
@@ -27,7 +28,7 @@ for n in "${NETS[@]}"; do
 done
 [ "$all_hashes" = 1 ] && ok report_pdf_cover_hashes
 text=$(pdftotext "$pdf" - 2>/dev/null)
-if echo "$text" | grep -q "MPC-III paper test network" && echo "$text" | grep -q "Too small"; then ok report_pdf_has_every_network
+if echo "$text" | grep -q "Header through tee runs" && echo "$text" | grep -q "Too small"; then ok report_pdf_has_every_network
 else fail report_pdf_has_every_network "a network's page is missing from the text"; fi
 if [ ! -e "$TMP/rep/.print" ]; then ok report_pdf_no_leftovers; else fail report_pdf_no_leftovers "$TMP/rep/.print is left"; fi
 # No chromium: refused before any work, nothing written.
