@@ -1,12 +1,11 @@
 // `pipeclimb export NET --mesh F.{ply,stl,off,obj,glb} [--mu DEG] [--centerline F.csv]`.
-#include <algorithm>
-#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.h"
 #include "cli/common.h"
 #include "cli/options.h"
 #include "core/limits.h"
+#include "core/text.h"
 #include "records/records.h"
 #include "scene3d/scene3d.h"
 
@@ -22,12 +21,7 @@ struct ExportOptions {
   double mu_deg = 30;
 };
 
-bool IsGlb(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == ".glb";
-}
+bool IsGlb(const std::string& path) { return text::LowerExtension(path) == ".glb"; }
 
 int RunExport(const ExportOptions& opt) {
   std::string allowed;

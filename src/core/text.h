@@ -26,4 +26,7 @@ std::string Shown(std::string_view s, std::size_t max_chars = 40);
 /// A number for a message: up to 10 significant digits, never hundreds of them.
 std::string ShownNumber(double v);
 
+/// The extension of a path's file name in lower case, with its dot (".ply"; "" when none).
+std::string LowerExtension(std::string_view path);
+
 }  // namespace pipeclimb::text

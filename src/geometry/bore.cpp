@@ -598,8 +598,7 @@ bool Bore::Inside(const Vec3& p) const {
 
 bool Bore::SupportedMeshPath(const std::string& path, std::string* allowed) {
   if (allowed) *allowed = ".ply, .stl, .off, .obj";
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = text::LowerExtension(path);
   return ext == ".ply" || ext == ".stl" || ext == ".off" || ext == ".obj";
 }
 
@@ -614,8 +613,7 @@ void Bore::Write(const std::string& path) const {
     Mesh full = ToSurfaceMesh(impl_->route_mesh);
     CGAL::copy_face_graph(full, out);
   }
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = text::LowerExtension(path);
   // Binary where the format has it: PLY with doubles, STL with float32 (its format: 50 bytes a
   // triangle, a fifth of the ASCII file; a reader that merges equal points may join a corefined
   // tee's vertices closer than float32 resolves; PLY keeps them apart). OFF and OBJ are text.
@@ -633,8 +631,7 @@ void Bore::Write(const std::string& path) const {
 }
 
 MeshStats Bore::ReadStats(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = text::LowerExtension(path);
   if (ext == ".stl") {
     // STL is a triangle soup (float32 in binary): read as one and measured as one, since points
     // that float32 made equal cannot always be joined into a mesh again.

@@ -103,6 +103,11 @@ void LeastNormMultipliers(std::span<const Constraint> act, const Eigen::Vector2d
 }
 }  // namespace
 
+double BarCompression(const robot::Robot& robot, const ModuleState& m, double x_mm) {
+  const double xr = robot.linkage_offsets_mm[0], xf = robot.linkage_offsets_mm[1];
+  return m.c_rear + (m.c_front - m.c_rear) * (x_mm - xr) / (xf - xr);
+}
+
 ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_mm,
                         std::span<const RimProbe> rims) {
   const double xf = robot.linkage_offsets_mm[1], xr = robot.linkage_offsets_mm[0];

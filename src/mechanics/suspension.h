@@ -77,6 +77,10 @@ struct RimProbe {
 ModuleState SolveModule(const robot::Robot& robot, std::span<const double> wall_mm,
                         std::span<const RimProbe> rims = {});
 
+/// The compression of a module's bar at axial offset x from the body centre (mm): the bar is
+/// straight, so linear through its rear and front linkages' compressions (beyond them, extended).
+double BarCompression(const robot::Robot& robot, const ModuleState& m, double x_mm);
+
 /// Where the body is: its offset across the pipe in the route frame (e1, e2) and the tilt of its
 /// axis towards e1 and e2 (radians).
 struct BodyDof {

@@ -8,6 +8,7 @@
 
 #include "core/files.h"
 #include "core/limits.h"
+#include "core/text.h"
 #include "core/units.h"
 #include "network/route.h"
 #include "pcf/detail.h"
@@ -406,8 +407,7 @@ Import ImportPcf(const std::vector<Source>& sources, const Options& options) {
 network::Network LoadNetworkFile(const std::string& path, const Options& options,
                                  std::optional<Import>* import) {
   const std::string text = files::ReadInputFile(path, "network file", limits::kMaxNetworkBytes);
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string ext = text::LowerExtension(path);
   // PCF by content; a .pcf that is not a piping file gets the PCF reader's "not a PCF" error.
   if (LooksLikePcf(text) || ext == ".pcf") {
     Import imp = ImportPcf(text, path, options);

@@ -238,14 +238,12 @@ std::vector<Mesh3> RobotMeshes(const network::Route& route, const robot::Robot& 
   }
   out.push_back(chassis);
   const auto& u = st.u_W;
-  const double xf = robot.linkage_offsets_mm[1], xr = robot.linkage_offsets_mm[0];
   const double half = 0.5 * robot.module_length_mm;
   for (int i = 0; i < 3; ++i) {
     const auto& m = st.modules[i];
-    // Track surface radius at the module's ends (the bar is linear between the linkages).
+    // Track surface radius at the module's ends.
     auto rho = [&](double x) {
-      double cx = m.c_rear + (m.c_front - m.c_rear) * (x - xr) / (xf - xr);
-      return robot.free_radius_mm - cx;
+      return robot.free_radius_mm - mechanics::BarCompression(robot, m, x);
     };
     Mesh3 mod;
     auto rgb = TrackColor(i);

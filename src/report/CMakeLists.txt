@@ -21,7 +21,7 @@ configure_file(${_web}/node_modules/three/LICENSE ${CMAKE_CURRENT_BINARY_DIR}/th
                COPYONLY)
 embed_text_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp
   NAMESPACE pipeclimb::report::embedded
-  FILES ${_t}/index.mustache ${_t}/network.mustache ${_t}/style.css ${_bundle}
+  FILES ${_t}/index.mustache ${_t}/network.mustache ${_t}/cover.mustache ${_t}/style.css ${_bundle}
         ${CMAKE_CURRENT_BINARY_DIR}/three_license.txt)
 find_package(OpenSSL REQUIRED)
 pipeclimb_library(report SOURCES report.cpp page.cpp paper.cpp pdf.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp

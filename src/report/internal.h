@@ -18,6 +18,7 @@
 namespace pipeclimb::report::embedded {
 std::string_view index_mustache();
 std::string_view network_mustache();
+std::string_view cover_mustache();  ///< report --pdf's first page
 std::string_view style_css();
 std::string_view view3d_js();          ///< web/src/view3d.js bundled with three.js
 std::string_view three_license_txt();  ///< three.js's MIT licence

@@ -82,13 +82,8 @@ std::string View3dJson(study::Study& study, const verdicts::CheckResult& res, do
     labels.push_back("μ " + F(mu, 1) + "° (" + why + ")");
   };
   if (res.recommended_mu_deg) add(*res.recommended_mu_deg, "recommended");
-  const verdicts::Orientation* worst = nullptr;
-  for (const auto& o : res.orientations)
-    if (!worst || o.reach_mm < worst->reach_mm - 1e-9 ||
-        (std::abs(o.reach_mm - worst->reach_mm) <= 1e-9 &&
-         o.min_normalised < worst->min_normalised))
-      worst = &o;
-  if (worst) add(worst->mu_deg, worst->complete ? "smallest margin" : "stops soonest");
+  if (const verdicts::Orientation* worst = res.Soonest())
+    add(worst->mu_deg, worst->complete ? "smallest margin" : "stops soonest");
   // Poses about every (traverse / 400), at least every 10 mm: a picture, not a record.
   const kinematics::Timeline& tl = study.timeline();
   const double step = std::max(10.0, (tl.end_s_mm - tl.start_s_mm) / 400);
@@ -221,11 +216,10 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     row.pass_band_deg = res.pass_band_deg;
     row.recommended_mu_deg = res.recommended_mu_deg;
     row.end_mm = res.end_s_mm;
-    for (const auto& o : res.orientations)
-      if (!(o.reach_mm >= row.reach_mm)) {
-        row.reach_mm = o.reach_mm;
-        row.reach_mu_deg = o.mu_deg;
-      }
+    if (const verdicts::Orientation* soonest = res.Soonest()) {
+      row.reach_mm = soonest->reach_mm;
+      row.reach_mu_deg = soonest->mu_deg;
+    }
     for (const auto& v : res.worst) {
       const double scale = verdicts::MarginScale(robot, v.check);
       if (scale <= 0 || !std::isfinite(v.margin) || v.margin / scale >= row.worst_normalised)

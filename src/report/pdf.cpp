@@ -77,29 +77,6 @@ int Run(const std::vector<std::string>& argv, int timeout_s) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : text::ValidUtf8(s)) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 PdfTools FindPdfTools() {
@@ -129,23 +106,26 @@ void PrintPdf(const fs::path& dir, const std::vector<std::string>& pages, const 
               const PdfTools& tools) {
   const fs::path work = dir / ".print";
   fs::create_directory(work);
-  // The cover: when, by what, from which inputs.
+  // The cover: when, by what, from which inputs (the template escapes every string).
   {
     std::time_t now = std::time(nullptr);
     char when[32];
     std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-    std::ostringstream h;
-    h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>pipeclimb "
-         "report</title><link rel=\"stylesheet\" href=\"../style.css\"></head><body>"
-      << "<h1>pipeclimb report</h1><p>Printed " << when << " by pipeclimb " << Escape(cover.version)
-      << ", robot " << Escape(cover.robot) << ".</p><p>" << Escape(cover.summary) << "</p>"
-      << "<h2>Inputs</h2><table><tr><th>file</th><th>bytes</th><th>SHA-256</th></tr>";
-    for (const auto& [file, bytes, sha] : cover.inputs)
-      h << "<tr><td>" << Escape(file) << "</td><td class=\"num\">" << bytes << "</td><td><code>"
-        << sha << "</code></td></tr>";
-    h << "</table><p class=\"muted\">The pages follow: the index, then one page per network, as "
-         "in the report's folder.</p></body></html>\n";
-    files::WriteFileAtomic((work / "cover.html").string(), h.str());
+    kainjow::mustache::data d;
+    d.set("when", std::string(when));
+    d.set("version", cover.version);
+    d.set("robot", cover.robot);
+    d.set("summary", cover.summary);
+    kainjow::mustache::list inputs;
+    for (const auto& [file, bytes, sha] : cover.inputs) {
+      kainjow::mustache::data r;
+      r.set("file", text::ValidUtf8(file));
+      r.set("bytes", std::to_string(bytes));
+      r.set("sha", sha);
+      inputs.push_back(r);
+    }
+    d.set("inputs", inputs);
+    files::WriteFileAtomic((work / "cover.html").string(), Render(embedded::cover_mustache(), d));
   }
   std::vector<std::string> all = {".print/cover.html"};
   all.insert(all.end(), pages.begin(), pages.end());

@@ -134,14 +134,7 @@ View GatherView(study::Study& study, double mu_deg, double step_mm) {
   v.fittings = verdicts::PerFitting(study.route(), study.robot(), t, env.poses);
   v.end_s_mm = t.end_s;
   v.poses = env.poses;
-  if (t.failure_pose) {
-    v.failure_point = t.failure_pose->center_W;
-    v.poses.push_back(*t.failure_pose);
-  }
-  for (const mechanics::PoseState& p : v.poses) {
-    v.body_path.push_back(p.center_W);
-    v.body_s.push_back(p.s);
-  }
+  if (t.failure_pose) v.poses.push_back(*t.failure_pose);
   return v;
 }
 
@@ -206,8 +199,6 @@ void WriteViewJson(std::ostream& os, const network::Route& route, const robot::R
   for (int i = 0; i < 3; ++i) w.Value(Hex(palette::TrackColor(i)));
   w.EndArray();
   w.Key("orientations").BeginArray();
-  const double xf = robot.linkage_offsets_mm.size() > 1 ? robot.linkage_offsets_mm[1] : 1;
-  const double xr = robot.linkage_offsets_mm.empty() ? -1 : robot.linkage_offsets_mm[0];
   const double half = 0.5 * robot.module_length_mm;
   for (size_t v = 0; v < views.size(); ++v) {
     const View& view = views[v];
@@ -219,7 +210,7 @@ void WriteViewJson(std::ostream& os, const network::Route& route, const robot::R
     w.Field("reach_mm", Round(o.reach_mm, kMm));
     w.Field("end_s_mm", Round(view.end_s_mm, kMm));
     w.Key("failure");
-    if (o.first_failure && view.failure_point) {
+    if (const mechanics::PoseState* stop = view.stop()) {
       const verdicts::Verdict& f = *o.first_failure;
       w.BeginObject(true);
       w.Field("check", std::string(f.name()));
@@ -227,7 +218,7 @@ void WriteViewJson(std::ostream& os, const network::Route& route, const robot::R
       w.Field("index", f.index);
       w.Field("message", text::ValidUtf8(f.message));
       w.Key("point_mm");
-      Point(w, *view.failure_point - origin, kMm);
+      Point(w, stop->center_W - origin, kMm);
       w.Field("bore_radius_mm", Round(route.At(f.s_mm).bore_radius, kMm));
       w.EndObject();
     } else {
@@ -270,9 +261,8 @@ void WriteViewJson(std::ostream& os, const network::Route& route, const robot::R
     for (const auto& p : view.poses) {
       w.BeginArray();
       for (int i = 0; i < 3; ++i) {
-        const auto& m = p.modules[i];
         auto rho = [&](double x) {
-          return robot.free_radius_mm - (m.c_rear + (m.c_front - m.c_rear) * (x - xr) / (xf - xr));
+          return robot.free_radius_mm - mechanics::BarCompression(robot, p.modules[i], x);
         };
         w.BeginArray().Value(Round(rho(-half), kMm)).Value(Round(rho(half), kMm)).EndArray();
       }
@@ -397,39 +387,40 @@ void WriteGlbTo(std::ostream& out, const network::Route& route, const geometry::
   }
 
   // The body centre's path within the reach.
-  if (view.body_path.size() >= 2) {
-    std::vector<uint32_t> idx(view.body_path.size());
+  if (view.poses.size() >= 2) {
+    std::vector<Vec3> path;
+    for (const mechanics::PoseState& p : view.poses) path.push_back(p.center_W);
+    std::vector<uint32_t> idx(path.size());
     for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<uint32_t>(i);
     tinygltf::Node node;
     node.name = "body path";
     node.mesh =
-        AddMesh(m, "body path", AddPositions(m, view.body_path, origin), AddIndices(m, idx),
+        AddMesh(m, "body path", AddPositions(m, path, origin), AddIndices(m, idx),
                 AddMaterial(m, "body path", {0.0, 0.05, 0.2}, 1.0), TINYGLTF_MODE_LINE_STRIP);
     Value::Object ex;
     ex["mu_deg"] = Value(view.mu_deg);
-    ex["from_s_mm"] = Value(view.body_s.front());
-    ex["to_s_mm"] = Value(view.body_s.back());
-    ex["points"] = Value(static_cast<int>(view.body_path.size()));
+    ex["from_s_mm"] = Value(view.poses.front().s);
+    ex["to_s_mm"] = Value(view.poses.back().s);
+    ex["points"] = Value(static_cast<int>(path.size()));
     node.extras = Value(ex);
     m.nodes.push_back(node);
     children.push_back(static_cast<int>(m.nodes.size()) - 1);
   }
 
   // The first failure: an octahedron at the body centre where the robot stops.
-  if (view.failure_point && view.orientation.first_failure) {
+  if (const mechanics::PoseState* stop = view.stop()) {
     const verdicts::Verdict& f = *view.orientation.first_failure;
     const double r = 0.3 * route.At(f.s_mm).bore_radius;
-    const std::vector<Vec3> pts = {origin + Vec3(r, 0, 0), origin + Vec3(-r, 0, 0),
-                                   origin + Vec3(0, r, 0), origin + Vec3(0, -r, 0),
-                                   origin + Vec3(0, 0, r), origin + Vec3(0, 0, -r)};
+    const std::vector<Vec3> pts = {Vec3(r, 0, 0),  Vec3(-r, 0, 0), Vec3(0, r, 0),
+                                   Vec3(0, -r, 0), Vec3(0, 0, r),  Vec3(0, 0, -r)};
     const std::vector<uint32_t> idx = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4,
                                        2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
     tinygltf::Node node;
     node.name = "first failure";
-    node.mesh = AddMesh(m, "first failure", AddPositions(m, pts, origin), AddIndices(m, idx),
+    node.mesh = AddMesh(m, "first failure", AddPositions(m, pts, Vec3::Zero()), AddIndices(m, idx),
                         AddMaterial(m, "first failure", VerdictColor(verdicts::Status::kFail), 1.0),
                         TINYGLTF_MODE_TRIANGLES);
-    const Vec3 at = *view.failure_point - origin;
+    const Vec3 at = stop->center_W - origin;
     node.translation = {at.x(), at.y(), at.z()};
     Value::Object ex;
     ex["check"] = Value(Str(f.name()));

@@ -29,15 +29,18 @@ struct View {
   double end_s_mm = 0;                             ///< where the traverse would end
   std::vector<verdicts::FittingVerdict> fittings;  ///< one per route fitting, in route order
   verdicts::Orientation orientation;               ///< reach, first failure, worst places
-  std::vector<Vec3> body_path;                     ///< body centre at the envelope's stations
-  std::vector<double> body_s;                      ///< their arc lengths
-  std::optional<Vec3> failure_point;               ///< the body centre at the first failure
-  std::vector<mechanics::PoseState> poses;         ///< the envelope's poses (and the failing one)
+  /// The envelope's poses, in order, ending with the failing one when the robot stops.
+  std::vector<mechanics::PoseState> poses;
+  /// The pose where the robot stops (the last), or null when it gets through.
+  const mechanics::PoseState* stop() const {
+    return orientation.first_failure && !poses.empty() ? &poses.back() : nullptr;
+  }
 };
 
 /// Gathers the view of one orientation from the study: its traverse, its envelope (poses every
-/// `step_mm` within the reach, with the located extremes) and the verdict of each fitting.
-View GatherView(study::Study& study, double mu_deg, double step_mm = 10);
+/// `step_mm` within the reach, with the located extremes) and the verdict of each fitting. The
+/// default is `envelope`'s and the charts' spacing, so a report's GLB reuses their poses.
+View GatherView(study::Study& study, double mu_deg, double step_mm = 5);
 
 /// The GLB of the route: a root node "network" (the unit and axis change), one child per fitting
 /// named "route[i] <type>" (a mesh of its part of the route's bore mesh, the material of its

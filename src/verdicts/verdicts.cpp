@@ -410,6 +410,16 @@ std::string_view CheckResult::Overall() const {
   return pass == orientations.size() ? "pass" : pass == 0 ? "fail" : "partial";
 }
 
+const Orientation* CheckResult::Soonest() const {
+  const Orientation* worst = nullptr;
+  for (const auto& o : orientations)
+    if (!worst || o.reach_mm < worst->reach_mm - 1e-9 ||
+        (std::abs(o.reach_mm - worst->reach_mm) <= 1e-9 &&
+         o.min_normalised < worst->min_normalised))
+      worst = &o;
+  return worst;
+}
+
 int CheckResult::Warnings() const {
   int n = 0;
   for (const auto& v : worst) n += v.status == Status::kWarn;

@@ -128,6 +128,9 @@ struct CheckResult {
   long evaluations = 0;    ///< balance evaluations of those solves (the work, for benchmarks)
   /// pass: every orientation asked passes; partial: some do; fail: none.
   std::string_view Overall() const;
+  /// The orientation that stops soonest (shortest reach; among equal reaches, e.g. all complete,
+  /// the smallest normalised margin); null when none was asked.
+  const Orientation* Soonest() const;
   bool Failed(bool strict) const;
   int Warnings() const;
 };
