@@ -20,6 +20,7 @@ struct RenderCmdOptions {
   std::string robot;
   double mu_deg = 30;
   int frames = 24;
+  double video_seconds = 10;
   std::string size = "1280x720";
   std::string out;
   std::string what = "overview,frames,video,charts";
@@ -30,6 +31,7 @@ int RunRender(const RenderCmdOptions& opt) {
   render::RenderOptions ro;
   ro.mu_deg = opt.mu_deg;
   ro.frames = opt.frames;
+  ro.video_seconds = opt.video_seconds;
   {
     const size_t x = opt.size.find('x');
     const auto w = x == std::string::npos ? std::nullopt : text::ParseWhole(opt.size.substr(0, x));
@@ -67,9 +69,13 @@ int RunRender(const RenderCmdOptions& opt) {
                      "\"\" names nothing to render (allowed: a comma-separated list of overview, "
                      "frames, video, charts)");
   if (ro.frame_images || ro.video)
-    CheckLimit(static_cast<double>(ro.frames) * ro.width * ro.height, limits::kMaxRenderPixels,
-               "--frames", "pixels to render (frames x width x height)",
-               "fewer --frames or a smaller --size");
+    // The video's frames at most: its longest length (a plan whose traverse fills the cap).
+    CheckLimit(((ro.frame_images ? static_cast<double>(ro.frames) : 0.0) +
+                (ro.video ? render::PlanVideo(ro.video_seconds, ro.video_seconds).frames : 0)) *
+                   ro.width * ro.height,
+               limits::kMaxRenderPixels, "--frames",
+               "pixels to render (frames and video frames x width x height)",
+               "fewer --frames, a shorter --video-seconds or a smaller --size");
   // The output folder is checked before any work; nothing is touched if it is refused.
   const files::OutputDir out(opt.out, "--out", {opt.network, opt.robot});
   const robot::Robot robot = LoadRobotOption(opt.robot);
@@ -101,8 +107,12 @@ void SetupRender(CLI::App& app, Runner* run) {
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
   sub->add_option("--mu", opt->mu_deg, "Orientation, degrees (default 30)")
       ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
-  sub->add_option("--frames", opt->frames, "Frames of the traverse (default 24)")
+  sub->add_option("--frames", opt->frames, "Frame images of the traverse (default 24)")
       ->check(Whole(1, 10000));
+  sub->add_option("--video-seconds", opt->video_seconds,
+                  "Longest video: the traverse at the smallest 1-2-5 speed-up that fits "
+                  "(default 10)")
+      ->check(Decimal(1, 600, End::kClosed, End::kClosed, "s"));
   sub->add_option("--size", opt->size, "Frame size WxH (default 1280x720)");
   sub->add_option("--out", opt->out,
                   "Output folder: missing, empty, or one pipeclimb wrote (then replaced whole)")

@@ -22,6 +22,7 @@ struct ReportCmdOptions {
   int jobs = 0;
   double render_mu = 30;
   int frames = 12;
+  double video_seconds = 10;
   bool pdf = false;
 };
 
@@ -35,6 +36,7 @@ int RunReport(const ReportCmdOptions& opt) {
   ro.mus = ParseMuOption(opt.mu, 0);
   ro.render_mu_deg = opt.render_mu;
   ro.frames = opt.frames;
+  ro.video_seconds = opt.video_seconds;
   ro.version = PIPECLIMB_VERSION;
   ro.pdf = opt.pdf;
   robot::Robot robot = LoadRobotOption(opt.robot);
@@ -71,6 +73,10 @@ void SetupReport(CLI::App& app, Runner* run) {
       ->check(Decimal(-360, 360, End::kClosed, End::kClosed, "deg"));
   sub->add_option("--frames", opt->frames, "Frames of the traverse per network (default 12)")
       ->check(Whole(1, 1000));
+  sub->add_option("--video-seconds", opt->video_seconds,
+                  "Longest video per network: the traverse at the smallest 1-2-5 speed-up that "
+                  "fits (default 10)")
+      ->check(Decimal(1, 600, End::kClosed, End::kClosed, "s"));
   sub->add_flag("--pdf", opt->pdf,
                 "Also report.pdf: a cover (date, version, the inputs' SHA-256) and every page, "
                 "printed by headless chromium and joined by pdfunite");

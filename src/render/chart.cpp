@@ -28,6 +28,33 @@ std::string TickLabel(double v, double step) {
   return format::Fixed(std::abs(v) < 0.5 * step * 1e-6 ? 0.0 : v, dec);
 }
 
+// A white image with DejaVu text: the drawing surface of every chart.
+struct Canvas {
+  cv::Mat img;
+  cv::Ptr<cv::freetype::FreeType2> ft;
+  Canvas(int w, int h) : img(h, w, CV_8UC3, cv::Scalar(255, 255, 255)) {
+    if (!std::filesystem::exists(kFont))
+      throw std::runtime_error(std::string("font not found: ") + kFont);
+    ft = cv::freetype::createFreeType2();
+    ft->loadFontData(kFont, 0);
+  }
+  int Width(const std::string& s, double size) const {
+    int base = 0;
+    return ft->getTextSize(s, static_cast<int>(size), -1, &base).width;
+  }
+  /// `align`: 0 left, 1 centred, 2 right of `org` (the text's baseline).
+  void Text(const std::string& s, cv::Point org, double size, cv::Scalar col, int align = 0) {
+    if (align == 1) org.x -= Width(s, size) / 2;
+    if (align == 2) org.x -= Width(s, size);
+    ft->putText(img, s, org, static_cast<int>(size), col, -1, cv::LINE_AA, true);
+  }
+};
+
+// The font size at which a text `width` px wide at `size` fits in `room` px (never larger).
+double FitSize(int width, double size, double room) {
+  return width <= room ? size : std::max(8.0, size * room / width);
+}
+
 }  // namespace
 
 std::array<uint8_t, 3> NeutralColor(int k) {
@@ -54,19 +81,12 @@ std::vector<double> NiceTicks(double lo, double hi, int n) {
 
 void WriteChartPng(const ChartSpec& spec, const std::string& path) {
   const int W = spec.width, H = spec.height;
-  const double scale = H / 560.0;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  cv::Ptr<cv::freetype::FreeType2> ft = cv::freetype::createFreeType2();
-  if (!std::filesystem::exists(kFont))
-    throw std::runtime_error(std::string("font not found: ") + kFont);
-  ft->loadFontData(kFont, 0);
+  const double scale = H / 450.0;
+  Canvas canvas(W, H);
+  cv::Mat& img = canvas.img;
+  cv::Ptr<cv::freetype::FreeType2>& ft = canvas.ft;
   auto text = [&](const std::string& s, cv::Point org, double px, cv::Scalar col, int align = 0) {
-    int base = 0;
-    cv::Size sz = ft->getTextSize(s, static_cast<int>(px), -1, &base);
-    if (align == 1) org.x -= sz.width / 2;
-    if (align == 2) org.x -= sz.width;
-    ft->putText(img, s, org, static_cast<int>(px), col, -1, cv::LINE_AA, true);
-    return sz;
+    canvas.Text(s, org, px, col, align);
   };
   // Data ranges.
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
@@ -87,13 +107,40 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
   if (y1 - y0 < 1e-9 * std::max(1.0, std::abs(y1))) y0 -= 0.5, y1 += 0.5;
   const double pad = 0.06 * (y1 - y0);
   if (!spec.y_range) y0 -= pad, y1 += pad;
-  auto yt = NiceTicks(y0, y1, 6), xt = NiceTicks(x0, x1, 8);
-  // Plot area.
-  const int left = static_cast<int>(90 * scale), right = W - static_cast<int>(30 * scale);
-  const int top = static_cast<int>(60 * scale), bottom = H - static_cast<int>(75 * scale);
+  auto yt = NiceTicks(y0, y1, 6), xt = NiceTicks(x0, x1, 7);
+  // Font sizes (px at the 450 px design height): readable when a chart is shown at about 540 px
+  // wide on a page (12 px ticks) and in print (twice the pixels).
+  const double f_title = 22 * scale, f_axis = 18 * scale, f_tick = 17 * scale,
+               f_legend = 16 * scale, f_band = 14 * scale;
+  auto width_of = [&](const std::string& s, double size) { return canvas.Width(s, size); };
+  // The legend sits above the plot, in rows under the title: never over the data.
+  const int left = static_cast<int>(92 * scale), right = W - static_cast<int>(24 * scale);
+  const int swatch = static_cast<int>(28 * scale), gap = static_cast<int>(22 * scale);
+  const int row_h = static_cast<int>(24 * scale);
+  struct Item {
+    const Series* s;
+    int x, row;
+  };
+  std::vector<Item> items;
+  {
+    int x = left, row = 0;
+    for (const auto& s : spec.series) {
+      const int w = swatch + static_cast<int>(6 * scale) + width_of(s.name, f_legend);
+      if (x > left && x + w > right) x = left, ++row;
+      items.push_back({&s, x, row});
+      x += w + gap;
+    }
+  }
+  const int legend_rows = items.empty() ? 0 : items.back().row + 1;
+  const int legend_top = static_cast<int>(48 * scale);
+  // The fittings' names sit in a row above the plot, outside the data.
+  const int band_row = spec.bands.empty() ? 0 : static_cast<int>(20 * scale);
+  const int top = legend_top + legend_rows * row_h + band_row + static_cast<int>(10 * scale);
+  const int bottom = H - static_cast<int>(70 * scale);
   auto px = [&](double x) { return left + (x - x0) / (x1 - x0) * (right - left); };
   auto py = [&](double y) { return bottom - (y - y0) / (y1 - y0) * (bottom - top); };
-  // Bands (fitting spans) in alternating light greys, labelled at the top.
+  // Bands (fitting spans) in alternating light greys, labelled at the top: the full label where
+  // it fits, else the short one, else none.
   for (size_t b = 0; b < spec.bands.size(); ++b) {
     const Band& band = spec.bands[b];
     int a = static_cast<int>(std::clamp(px(band.x0), double(left), double(right)));
@@ -101,9 +148,12 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     if (c <= a) continue;
     cv::rectangle(img, {a, top}, {c, bottom},
                   b % 2 ? cv::Scalar(246, 246, 246) : cv::Scalar(232, 236, 240), cv::FILLED);
-    if (!band.label.empty() && c - a > 30 * scale)
-      text(band.label, {(a + c) / 2, top + static_cast<int>(16 * scale)}, 12 * scale,
-           cv::Scalar(90, 90, 90), 1);
+    const int room = c - a - static_cast<int>(4 * scale);
+    const std::string& label =
+        !band.label.empty() && width_of(band.label, f_band) <= room ? band.label : band.short_label;
+    if (!label.empty() && width_of(label, f_band) <= room)
+      text(label, {(a + c) / 2, top - static_cast<int>(6 * scale)}, f_band, cv::Scalar(90, 90, 90),
+           1);
   }
   // Grid and ticks.
   for (double v : yt) {
@@ -111,7 +161,7 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     if (y < top || y > bottom) continue;
     cv::line(img, {left, y}, {right, y}, cv::Scalar(215, 215, 215), 1, cv::LINE_AA);
     text(TickLabel(v, yt.size() > 1 ? yt[1] - yt[0] : 1),
-         {left - static_cast<int>(8 * scale), y + static_cast<int>(5 * scale)}, 13 * scale,
+         {left - static_cast<int>(8 * scale), y + static_cast<int>(6 * scale)}, f_tick,
          cv::Scalar(40, 40, 40), 2);
   }
   for (double v : xt) {
@@ -120,7 +170,7 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     cv::line(img, {x, bottom}, {x, bottom + static_cast<int>(6 * scale)}, cv::Scalar(40, 40, 40), 1,
              cv::LINE_AA);
     text(TickLabel(v, xt.size() > 1 ? xt[1] - xt[0] : 1),
-         {x, bottom + static_cast<int>(24 * scale)}, 13 * scale, cv::Scalar(40, 40, 40), 1);
+         {x, bottom + static_cast<int>(26 * scale)}, f_tick, cv::Scalar(40, 40, 40), 1);
   }
   cv::rectangle(img, {left, top}, {right, bottom}, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   // Envelope fills, then lines.
@@ -147,46 +197,132 @@ void WriteChartPng(const ChartSpec& spec, const std::string& path) {
     }
   }
   // Title, axis labels, legend.
-  text(spec.title, {W / 2, static_cast<int>(34 * scale)}, 20 * scale, cv::Scalar(0, 0, 0), 1);
-  text(spec.x_label, {(left + right) / 2, H - static_cast<int>(22 * scale)}, 15 * scale,
+  text(spec.title, {W / 2, static_cast<int>(32 * scale)},
+       FitSize(width_of(spec.title, f_title), f_title, W - 16 * scale), cv::Scalar(0, 0, 0), 1);
+  text(spec.x_label, {(left + right) / 2, H - static_cast<int>(18 * scale)}, f_axis,
        cv::Scalar(0, 0, 0), 1);
   {
     // Vertical y label: draw on a rotated canvas.
     int base = 0;
-    cv::Size sz = ft->getTextSize(spec.y_label, static_cast<int>(15 * scale), -1, &base);
+    cv::Size sz = ft->getTextSize(spec.y_label, static_cast<int>(f_axis), -1, &base);
     cv::Mat lab(sz.height + 8, sz.width + 8, CV_8UC3, cv::Scalar(255, 255, 255));
-    ft->putText(lab, spec.y_label, {4, sz.height + 2}, static_cast<int>(15 * scale),
+    ft->putText(lab, spec.y_label, {4, sz.height + 2}, static_cast<int>(f_axis),
                 cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
     cv::Mat rot;
     cv::rotate(lab, rot, cv::ROTATE_90_COUNTERCLOCKWISE);
     int yy = std::max(0, (top + bottom) / 2 - rot.rows / 2);
-    int xx = static_cast<int>(10 * scale);
+    int xx = static_cast<int>(6 * scale);
     if (yy + rot.rows <= H && xx + rot.cols <= W)
       rot.copyTo(img(cv::Rect(xx, yy, rot.cols, rot.rows)));
   }
-  int lx = right - static_cast<int>(10 * scale), ly = top + static_cast<int>(34 * scale);
-  int maxw = 0;
-  for (const auto& s : spec.series) {
-    int base = 0;
-    maxw = std::max(maxw, ft->getTextSize(s.name, static_cast<int>(13 * scale), -1, &base).width);
+  for (const Item& it : items) {
+    const int base_y = legend_top + it.row * row_h + static_cast<int>(16 * scale);
+    const int mid_y = base_y - static_cast<int>(6 * scale);
+    for (int x = it.x; x < it.x + swatch; x += it.s->dashed ? 2 * swatch / 5 : swatch) {
+      const int x_end = std::min(it.x + swatch, x + (it.s->dashed ? swatch / 5 : swatch));
+      cv::line(img, {x, mid_y}, {x_end, mid_y}, Bgr(it.s->rgb), thick, cv::LINE_AA);
+    }
+    text(it.s->name, {it.x + swatch + static_cast<int>(6 * scale), base_y}, f_legend,
+         cv::Scalar(20, 20, 20));
   }
-  int box_left = lx - maxw - static_cast<int>(40 * scale);
-  if (!spec.series.empty()) {
-    cv::rectangle(img, {box_left - 6, ly - static_cast<int>(18 * scale)},
-                  {lx + 4, ly + static_cast<int>(20 * scale * spec.series.size()) -
-                               static_cast<int>(10 * scale)},
-                  cv::Scalar(255, 255, 255), cv::FILLED);
-    cv::rectangle(img, {box_left - 6, ly - static_cast<int>(18 * scale)},
-                  {lx + 4, ly + static_cast<int>(20 * scale * spec.series.size()) -
-                               static_cast<int>(10 * scale)},
-                  cv::Scalar(160, 160, 160), 1);
+  WritePngFile(img, path);
+}
+
+std::array<uint8_t, 3> MarginColor(double v) {
+  if (v < 0) return palette::VerdictColor("fail");
+  static const cv::Mat lut = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), colored;
+    for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+    cv::applyColorMap(ramp, colored, cv::COLORMAP_CIVIDIS);
+    return colored;
+  }();
+  const int i = static_cast<int>(std::lround(255 * std::clamp(v / kStripFull, 0.0, 1.0)));
+  const cv::Vec3b c = lut.at<cv::Vec3b>(0, i);
+  return {c[2], c[1], c[0]};
+}
+
+std::array<uint8_t, 3> UnreachedColor() { return {200, 200, 200}; }
+
+void WriteStripPng(const StripSpec& spec, const std::string& path) {
+  const int W = spec.width, H = spec.height;
+  const double scale = H / 230.0;
+  Canvas canvas(W, H);
+  cv::Mat& img = canvas.img;
+  auto width_of = [&](const std::string& s, double size) { return canvas.Width(s, size); };
+  auto text = [&](const std::string& s, cv::Point org, double size, cv::Scalar col, int align) {
+    canvas.Text(s, org, size, col, align);
+  };
+  const double f_title = 20 * scale, f_text = 15 * scale;
+  const int left = static_cast<int>(24 * scale), right = W - static_cast<int>(24 * scale);
+  const int top = static_cast<int>(64 * scale), bottom = static_cast<int>(112 * scale);
+  const double x0 = spec.x0, x1 = spec.x1 > spec.x0 ? spec.x1 : spec.x0 + 1;
+  auto px = [&](double x) {
+    return static_cast<int>(std::lround(left + (x - x0) / (x1 - x0) * (right - left)));
+  };
+  text(spec.title, {W / 2, static_cast<int>(26 * scale)},
+       FitSize(width_of(spec.title, f_title), f_title, W - 16 * scale), cv::Scalar(0, 0, 0), 1);
+  // Not reached: grey under everything; then each station's span in its colour.
+  cv::rectangle(img, {left, top}, {right, bottom}, Bgr(UnreachedColor()), cv::FILLED);
+  for (size_t i = 0; i < spec.x.size(); ++i) {
+    const double a = i == 0 ? spec.x[i] : 0.5 * (spec.x[i - 1] + spec.x[i]);
+    const double b = i + 1 == spec.x.size() ? spec.x[i] : 0.5 * (spec.x[i] + spec.x[i + 1]);
+    cv::rectangle(img, {px(a), top}, {std::max(px(a) + 1, px(b)), bottom},
+                  Bgr(MarginColor(spec.v[i])), cv::FILLED);
   }
-  for (const auto& s : spec.series) {
-    cv::line(img, {box_left, ly - static_cast<int>(5 * scale)},
-             {box_left + static_cast<int>(26 * scale), ly - static_cast<int>(5 * scale)},
-             Bgr(s.rgb), thick, cv::LINE_AA);
-    text(s.name, {box_left + static_cast<int>(32 * scale), ly}, 13 * scale, cv::Scalar(20, 20, 20));
-    ly += static_cast<int>(20 * scale);
+  // Fittings: their edges as ticks, their names above where they fit; under each, the check
+  // that limits its smallest margin.
+  for (const Band& band : spec.bands) {
+    const int a = std::clamp(px(band.x0), left, right), c = std::clamp(px(band.x1), left, right);
+    cv::line(img, {a, top - static_cast<int>(6 * scale)}, {a, bottom}, cv::Scalar(255, 255, 255),
+             1);
+    const int room = c - a - static_cast<int>(4 * scale);
+    const std::string& label = width_of(band.label, f_text) <= room ? band.label : band.short_label;
+    if (!label.empty() && width_of(label, f_text) <= room)
+      text(label, {(a + c) / 2, top - static_cast<int>(10 * scale)}, f_text, cv::Scalar(70, 70, 70),
+           1);
+    size_t best = spec.x.size();
+    for (size_t i = 0; i < spec.x.size(); ++i)
+      if (spec.x[i] >= band.x0 && spec.x[i] <= band.x1 &&
+          (best == spec.x.size() || spec.v[i] < spec.v[best]))
+        best = i;
+    if (best < spec.x.size() && width_of(spec.limit[best], f_text) <= room)
+      text(spec.limit[best], {(a + c) / 2, bottom + static_cast<int>(20 * scale)}, f_text,
+           cv::Scalar(70, 70, 70), 1);
+  }
+  cv::rectangle(img, {left, top}, {right, bottom}, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  if (spec.stop_x) {
+    const int x = px(*spec.stop_x);
+    const cv::Scalar red = Bgr(palette::VerdictColor("fail"));
+    cv::line(img, {x, top - static_cast<int>(4 * scale)}, {x, bottom + static_cast<int>(4 * scale)},
+             cv::Scalar(0, 0, 0), std::max(2, static_cast<int>(3 * scale)));
+    const int w = width_of(spec.stop_label, f_text);
+    const int tx = std::clamp(x, left + w / 2, right - w / 2);
+    text(spec.stop_label, {tx, bottom + static_cast<int>(42 * scale)}, f_text, red, 1);
+  }
+  // The key: the colour scale with its ticks, the fail colour and the grey.
+  const int ky = H - static_cast<int>(46 * scale), kh = static_cast<int>(14 * scale);
+  const int k0 = left + width_of("margin / scale", f_text) + static_cast<int>(10 * scale);
+  const int k1 = k0 + static_cast<int>(220 * scale);
+  text("margin / scale", {left, ky + kh}, f_text, cv::Scalar(20, 20, 20), 0);
+  for (int x = k0; x < k1; ++x)
+    cv::line(img, {x, ky}, {x, ky + kh}, Bgr(MarginColor(kStripFull * (x - k0) / double(k1 - k0))),
+             1);
+  cv::rectangle(img, {k0, ky}, {k1, ky + kh}, cv::Scalar(60, 60, 60), 1);
+  for (double t : {0.0, 0.1, 0.25, 0.5}) {
+    const int x = k0 + static_cast<int>(t / kStripFull * (k1 - k0));
+    cv::line(img, {x, ky + kh}, {x, ky + kh + static_cast<int>(4 * scale)}, cv::Scalar(40, 40, 40),
+             1);
+    text(t == 0 ? "0" : format::Fixed(t, t == 0.25 ? 2 : 1) + (t == kStripFull ? "+" : ""),
+         {x, ky + kh + static_cast<int>(20 * scale)}, 13 * scale, cv::Scalar(40, 40, 40), 1);
+  }
+  text("under 0.1 warns", {k0, ky - static_cast<int>(6 * scale)}, 13 * scale,
+       cv::Scalar(70, 70, 70), 0);
+  int x = k1 + static_cast<int>(30 * scale);
+  for (const auto& [rgb, what] : std::vector<std::pair<std::array<uint8_t, 3>, std::string>>{
+           {MarginColor(-1), "fails (< 0)"}, {UnreachedColor(), "not reached"}}) {
+    cv::rectangle(img, {x, ky}, {x + kh, ky + kh}, Bgr(rgb), cv::FILLED);
+    text(what, {x + kh + static_cast<int>(6 * scale), ky + kh}, f_text, cv::Scalar(20, 20, 20), 0);
+    x += kh + width_of(what, f_text) + static_cast<int>(24 * scale);
   }
   WritePngFile(img, path);
 }

@@ -481,18 +481,10 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
     }
 
     if (opt.frame_images || opt.video) {
-      fs::create_directory(dir / "frames");
-      cv::VideoWriter video;
-      const fs::path vid = dir / "traverse.webm";
-      if (opt.video) {
-        OpenWebmQuietly(video, vid.string(), 8, cv::Size(opt.width, opt.height));
-        if (!video.isOpened())
-          throw OutputError("cannot open a VP8 WebM writer for " + vid.string());
-      }
-      PC_DEMAND(static_cast<int>(sc.frames.size()) == opt.frames, "a pose for every frame");
+      // One picture of the robot at a pose: the cut-open bore from behind, a caption, the legend.
       double total = 0;
-      for (int k = 0; k < opt.frames; ++k) {
-        const mechanics::PoseState& st = sc.frames[k];
+      int drawn = 0;
+      auto draw = [&](const mechanics::PoseState& st) {
         const double s = st.s;
         network::Pose pose = route.At(s);
         const Vec3 c = st.center_W;
@@ -503,6 +495,7 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
         auto t0 = std::chrono::steady_clock::now();
         cv::Mat img = gl.Render(scene, cam);
         total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++drawn;
         const std::string caption =
             "t = " + format::Fixed((s - tl.start_s_mm) / tl.body_speed_mm_s, 1) +
             " s   s = " + format::Fixed(s, 1) + " mm   route[" + std::to_string(st.fitting) + "] " +
@@ -520,19 +513,38 @@ RenderOutputs RenderNetwork(const Scene& sc, const RenderOptions& opt) {
           ft->putText(img, std::string("track ") + names[i], {46 + 110 * i, 35}, 16,
                       cv::Scalar(0, 0, 0), -1, cv::LINE_AA, true);
         }
-        if (opt.frame_images) {
-          WritePng(img, dir / "frames" / ("frame_" + Num(k) + ".png"));
+        return img;
+      };
+      if (opt.frame_images) {
+        fs::create_directory(dir / "frames");
+        PC_DEMAND(static_cast<int>(sc.frames.size()) == opt.frames, "a pose for every frame");
+        for (int k = 0; k < opt.frames; ++k) {
+          WritePng(draw(sc.frames[k]), dir / "frames" / ("frame_" + Num(k) + ".png"));
           out.files.push_back("frames/frame_" + Num(k) + ".png");
         }
-        if (opt.video) video.write(img);
       }
-      out.frame_seconds = total / std::max(1, opt.frames);
       if (opt.video) {
+        const fs::path vid = dir / "traverse.webm";
+        cv::VideoWriter video;
+        OpenWebmQuietly(video, vid.string(), kVideoFps, cv::Size(opt.width, opt.height));
+        if (!video.isOpened())
+          throw OutputError("cannot open a VP8 WebM writer for " + vid.string());
+        PC_DEMAND(static_cast<int>(sc.video_poses.size()) == sc.video.frames,
+                  "a pose for every video frame");
+        // Poses repeat once the robot has stopped (and in the last second): drawn once each.
+        cv::Mat img;
+        const mechanics::PoseState* prev = nullptr;
+        for (const auto& st : sc.video_poses) {
+          if (!prev || st.s != prev->s) img = draw(st);
+          prev = &st;
+          video.write(img);
+        }
         video.release();
         std::error_code ec;
         if (fs::file_size(vid, ec) == 0 || ec) throw OutputError("cannot write " + vid.string());
         out.files.push_back("traverse.webm");
       }
+      out.frame_seconds = total / std::max(1, drawn);
     }
 
   }  // OSMesa done

@@ -29,7 +29,23 @@ struct RenderOptions {
   int width = 1280, height = 720;
   std::string out_dir;
   bool overview = true, frame_images = true, video = true, charts = true;
+  /// The video's longest length: it plays the traverse (to the stop, when the robot stops) at
+  /// the smallest speed-up of 1, 2, 5 x 10^k that fits (VideoPlan).
+  double video_seconds = 10;
+  /// Further rolls for the envelope charts and the margin strip, each with why it is shown
+  /// ("recommended", "worst: stops soonest"); files get "_" + the first word as a suffix.
+  std::vector<std::pair<double, std::string>> chart_rolls;
 };
+
+/// The video of a traverse: `frames` at kVideoFps showing `covered_s` seconds of the traverse
+/// `speedup` times faster than real time, `seconds` long; then it holds the last pose one second.
+inline constexpr double kVideoFps = 8;
+struct VideoPlan {
+  double speedup = 1, seconds = 0, covered_s = 0;
+  int frames = 0;
+};
+/// The plan for `covered_s` seconds of traverse within `max_seconds` of video.
+VideoPlan PlanVideo(double covered_s, double max_seconds);
 
 struct RenderOutputs {
   std::vector<std::string> files;  ///< every file written, relative to out_dir
@@ -47,8 +63,19 @@ struct Scene {
   std::optional<mechanics::PoseState> stop;
   std::string stop_label;  ///< "stops: contact, route[7] tee, s = 13717.76 mm"
   int stop_fitting = -1;
-  std::vector<mechanics::PoseState> frames;  ///< one pose per frame, along the traverse
-  mechanics::OrientationEnvelope envelope;   ///< compression and margins along s
+  std::vector<mechanics::PoseState> frames;       ///< one pose per frame image, along the traverse
+  VideoPlan video;                                ///< the video's length and speed-up
+  std::vector<mechanics::PoseState> video_poses;  ///< one pose per video frame
+  mechanics::OrientationEnvelope envelope;        ///< compression and margins along s
+  /// The charts' further rolls (options.chart_rolls), each with its envelope and stop.
+  struct Roll {
+    double mu_deg = 0;
+    std::string why, suffix;
+    mechanics::OrientationEnvelope envelope;
+    std::optional<double> stop_s;
+    std::string stop_label;
+  };
+  std::vector<Roll> rolls;
   /// The drives of the speed and slip charts, in the order 3ood, cascade, locked, scheduled.
   std::vector<std::pair<dynamics::Layout, const dynamics::SimResult*>> drives;
   std::vector<kinematics::OrientationPaths> sweep;  ///< mu 0..120 at 1°
@@ -94,6 +121,15 @@ std::array<uint8_t, 3> LaunchColor();
 /// legend. Writes a PNG; throws OutputError when it cannot.
 void WriteSurveyOverview(const survey::Result& result, const std::string& path, int width = 1280,
                          int height = 720);
+
+/// The smallest normalised margin at each pose (each check's margin over its MarginScale; a
+/// failing check without a scale counts -1) and the check that gives it: the route strip's data.
+struct MarginAlong {
+  std::vector<double> s, v;
+  std::vector<std::string> limit;
+};
+MarginAlong SmallestMargins(const network::Route& route, const robot::Robot& robot,
+                            const mechanics::OrientationEnvelope& envelope);
 
 /// The charts alone (part of RenderNetwork when options.charts).
 void WriteNetworkCharts(const Scene& scene, const RenderOptions& options, RenderOutputs* out);

@@ -252,6 +252,18 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
     ro.width = 960;
     ro.height = 540;
     ro.out_dir = dir.string();
+    ro.video_seconds = opt.video_seconds;
+    // The envelope charts also at the recommended roll and at the worst (the one that stops
+    // soonest, else the one with the smallest margin), where they differ from the pictures'.
+    auto add_roll = [&](double mu, const std::string& why) {
+      if (std::abs(mu - ro.mu_deg) < 1e-9) return;
+      for (const auto& r : ro.chart_rolls)
+        if (std::abs(r.first - mu) < 1e-9) return;
+      ro.chart_rolls.push_back({mu, why});
+    };
+    if (res.recommended_mu_deg) add_roll(*res.recommended_mu_deg, "recommended");
+    if (const verdicts::Orientation* worst = res.Soonest())
+      add_roll(worst->mu_deg, worst->complete ? "worst: smallest margin" : "worst: stops soonest");
     const render::Scene scene = render::GatherScene(study, ro);
     render::RenderNetwork(scene, ro);
     // Drives under load: simulate.json = `simulate NET --mu R --compare --json`, and
@@ -293,12 +305,35 @@ Row BuildNetwork(const std::string& path, const std::string& slug, const robot::
         drive_charts.push_back(c);
       }
     page.set("drive_charts", drive_charts);
-    // Envelope: envelope.csv = `envelope NET --mu R --csv`.
-    WriteTextFile(dir / "envelope.csv", [&](std::ostream& os) {
-      records::WriteEnvelopeCsvHeader(os);
-      for (const auto& p : scene.envelope.poses)
-        records::WriteEnvelopeCsvRow(os, route, opt.render_mu_deg, p);
-    });
+    // Envelopes: envelope.csv = `envelope NET --mu R --csv`, and envelope_recommended.csv,
+    // envelope_worst.csv the same at those rolls.
+    list rolls;
+    auto roll = [&](const mechanics::OrientationEnvelope& env, double mu, const std::string& why,
+                    const std::string& suffix) {
+      const std::string csv = "envelope" + suffix + ".csv";
+      WriteTextFile(dir / csv, [&](std::ostream& os) {
+        records::WriteEnvelopeCsvHeader(os);
+        for (const auto& p : env.poses) records::WriteEnvelopeCsvRow(os, route, mu, p);
+      });
+      data r;
+      r.set("title", "μ = " + F(mu, std::abs(mu - std::round(mu)) < 1e-9 ? 0 : 1) + "°" +
+                         (why.empty() ? " (the pictures' roll)" : " (" + why + ")"));
+      r.set("suffix", suffix);
+      r.set("csv", csv);
+      rolls.push_back(r);
+    };
+    roll(scene.envelope, opt.render_mu_deg, "", "");
+    for (const auto& r : scene.rolls) roll(r.envelope, r.mu_deg, r.why, r.suffix);
+    page.set("rolls", rolls);
+    {
+      const render::VideoPlan& v = scene.video;
+      page.set("video_caption", "The traverse at μ " + F(opt.render_mu_deg, 0) + "°, " +
+                                    F(v.speedup, 0) + "× real time: " + F(v.seconds, 1) +
+                                    " s of video for " + F(v.covered_s, 1) + " s of traverse" +
+                                    (scene.stop ? " to where it " + scene.stop_label : "") +
+                                    ", then the last pose held 1 s (at most " +
+                                    F(opt.video_seconds, 0) + " s: --video-seconds).");
+    }
     row.thumb = true;
     list frames;
     for (int k = 0; k < opt.frames; k += std::max(1, opt.frames / 6)) {

@@ -18,6 +18,7 @@ struct ReportOptions {
   std::vector<double> mus = {0, 30, 60};  ///< the orientations of the speed tables
   double render_mu_deg = 30;              ///< of the pictures, the simulations and the envelope
   int frames = 12;
+  double video_seconds = 10;  ///< the longest video (render::PlanVideo)
   std::string version;
   /// Also report.pdf: the pages printed by headless Chromium after a cover page (date, version,
   /// the inputs' SHA-256), joined by pdfunite (docs/formats.md, "The report").

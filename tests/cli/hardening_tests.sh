@@ -192,6 +192,10 @@ run simulate "$NET" --dt-ms 0x10
 expect_err simulate_dt_hex 2 '--dt-ms: "0x10" is not a decimal number'
 run render "$NET" --frames 3.5 --out "$d/r"
 expect_err render_frames_fraction 2 '--frames: "3\.5" is not a whole number \(allowed: a whole number in \[1, 10000\]\)'
+run render "$NET" --video-seconds 0 --out "$d/r"
+expect_err render_video_seconds_range 2 '--video-seconds: 0 is outside the allowed range \[1, 600\] s'
+run report "$NET" --video-seconds 1e9 --out "$d/r"
+expect_err report_video_seconds_range 2 '--video-seconds: 1e9 is outside the allowed range \[1, 600\] s'
 run -t 10 render "$NET" --frames 10000 --size 7680x4320 --out "$d/r"
 expect_err render_pixels_bounded 2 '--frames: pixels to render .* \(allowed: at most 4000000000;'
 run -t 10 simulate "$NET" --dt-ms 0.01

@@ -26,6 +26,28 @@ for net in "${NETS[@]}"; do
   same "$slug/simulate.json" "$d/simulate.json" simulate "$net" --mu 30 --compare --json
   same "$slug/envelope.csv" "$d/envelope.csv" envelope "$net" --mu 30 --csv
   same "$slug/robot.json" "$d/robot.json" robot show
+  # The envelope charts' further rolls: the recommended one (index.json's) and the one that stops
+  # soonest (its shortest reach's), each file = `envelope NET --mu MU --csv` at its roll.
+  want=$(python3 -c 'import json,sys
+r=[n for n in json.load(open(sys.argv[1]))["networks"] if n["slug"]==sys.argv[2]][0]
+mus=[]
+if r["recommended_mu_deg"] is not None: mus.append(("recommended", r["recommended_mu_deg"]))
+w=r["shortest_reach"]["mu_deg"]
+if all(abs(w-m)>1e-9 for _,m in mus): mus.append(("worst", w))
+print(" ".join("%s=%g" % (k, m) for k, m in mus if abs(m-30)>1e-9))' "$TMP/rep/index.json" "$slug")
+  got=""
+  for f in "$d"/envelope_*.csv; do
+    [ -f "$f" ] || continue
+    k=$(basename "$f" .csv); k=${k#envelope_}; mu=$(sed -n 2p "$f" | cut -d, -f1)
+    got="$got $k=$mu"
+    same "$slug/envelope_$k.csv" "$f" envelope "$net" --mu "$mu" --csv
+    if [ -s "$d/charts/margin_strip_$k.png" ] && [ -s "$d/charts/compression_$k.png" ] &&
+      grep -q "charts/margin_strip_$k.png" "$d/index.html"; then ok "$slug/charts_$k"
+    else fail "$slug/charts_$k" "no strip or compression chart at the $k roll, or not on the page"; fi
+  done
+  if [ "$(echo $got | tr ' ' '\n' | sort | tr '\n' ' ')" = "$(echo $want | tr ' ' '\n' | sort | tr '\n' ' ')" ]; then
+    ok "$slug/further_rolls"
+  else fail "$slug/further_rolls" "the page's further rolls are [$got], index.json says [$want]"; fi
   run simulate "$net" --mu 30 --csv "$TMP/series.csv"
   if [ "$RC" -le 1 ] && cmp -s "$TMP/series.csv" "$d/simulate_3ood.csv"; then ok "$slug/simulate_3ood.csv"
   else fail "$slug/simulate_3ood.csv" "differs from \`pipeclimb simulate $net --mu 30 --csv F\`"; fi
