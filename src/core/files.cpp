@@ -1,6 +1,7 @@
 #include "core/files.h"
 
 #include <fcntl.h>
+#include <openssl/evp.h>
 #include <pthread.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -566,6 +567,21 @@ void OutputDir::Build(const std::function<void(const std::string& tmp)>& fill) c
     throw OutputError("cannot replace " + path_ + " (" + why + ")");
   }
   if (had) fs::remove_all(old, ec);
+}
+
+std::string Sha256File(const std::string& path) {
+  const std::string data = ReadInputFile(path, "file", std::size_t(1) << 31);
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  PC_DEMAND(EVP_Digest(data.data(), data.size(), md, &n, EVP_sha256(), nullptr) == 1,
+            "OpenSSL computes a SHA-256");
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (unsigned i = 0; i < n; ++i) {
+    out += hex[md[i] >> 4];
+    out += hex[md[i] & 15];
+  }
+  return out;
 }
 
 }  // namespace pipeclimb::files

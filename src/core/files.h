@@ -22,6 +22,9 @@ namespace pipeclimb::files {
 /// file (a folder, a FIFO, a device), larger than `max_bytes`, or unreadable. `what` names the
 /// kind of file in messages ("network file").
 std::string ReadInputFile(const std::string& path, std::string_view what, std::size_t max_bytes);
+/// The SHA-256 of a file's bytes (OpenSSL), in lower-case hex; throws InputError like
+/// ReadInputFile (at most 2 GiB).
+std::string Sha256File(const std::string& path);
 
 /// Call once from main, before any other thread starts: SIGINT, SIGTERM and SIGHUP are then taken
 /// by a thread of their own, which removes every temporary output registered below and ends the

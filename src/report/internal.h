@@ -65,7 +65,6 @@ struct PdfCover {
   std::vector<std::tuple<std::string, std::uintmax_t, std::string>> inputs;  ///< file, bytes, sha
 };
 /// The SHA-256 of a file, lower-case hex. Throws InputError when it cannot be read.
-std::string Sha256File(const std::string& path);
 /// Prints the cover and `pages` (paths relative to `dir`) with Chromium and joins them into
 /// dir/report.pdf. Throws OutputError when a page cannot be printed.
 void PrintPdf(const std::filesystem::path& dir, const std::vector<std::string>& pages,

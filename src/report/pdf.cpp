@@ -2,7 +2,6 @@
 // after a cover page with the date, the tool's version and the inputs' SHA-256, joined into one
 // report.pdf by poppler's pdfunite. Both are programs pipeclimb runs, found on PATH.
 #include <fcntl.h>
-#include <openssl/evp.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
@@ -85,21 +84,6 @@ PdfTools FindPdfTools() {
   t.chromium = OnPath(env && *env ? env : "chromium");
   t.pdfunite = OnPath("pdfunite");
   return t;
-}
-
-std::string Sha256File(const std::string& path) {
-  const std::string data = files::ReadInputFile(path, "file", std::size_t(1) << 31);
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int n = 0;
-  PC_DEMAND(EVP_Digest(data.data(), data.size(), md, &n, EVP_sha256(), nullptr) == 1,
-            "OpenSSL computes a SHA-256");
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned i = 0; i < n; ++i) {
-    out += hex[md[i] >> 4];
-    out += hex[md[i] & 15];
-  }
-  return out;
 }
 
 void PrintPdf(const fs::path& dir, const std::vector<std::string>& pages, const PdfCover& cover,

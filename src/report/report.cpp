@@ -238,7 +238,7 @@ ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& opt,
         const std::uintmax_t bytes = fs::file_size(in, ec);
         std::string sha;
         try {
-          sha = detail::Sha256File(in);
+          sha = files::Sha256File(in);
         } catch (const InputError&) {
           sha = "(cannot be read)";
         }

@@ -13,6 +13,7 @@
 #include "core/files.h"
 #include "core/format.h"
 #include "core/limits.h"
+#include "core/parallel.h"
 #include "core/units.h"
 #include "verdicts/traverse.h"
 
@@ -50,33 +51,6 @@ mechanics::BodyDof ToReversed(const mechanics::BodyDof& d, const network::Frame&
   const Vec3 off = d.delta_e1 * f.e1 + d.delta_e2 * f.e2;
   const Vec3 tilt = d.tilt_e1 * f.e1 + d.tilt_e2 * f.e2;
   return {off.dot(g.e1), off.dot(g.e2), -tilt.dot(g.e1), -tilt.dot(g.e2)};
-}
-
-// Runs f(i) for i in [0, n) on `threads` threads; the first exception is rethrown.
-template <class F>
-void ParallelFor(size_t n, int threads, F f) {
-  int t =
-      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  t = static_cast<int>(std::min<size_t>(t, std::max<size_t>(n, 1)));
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex m;
-  auto work = [&] {
-    for (size_t i; (i = next++) < n;) {
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(m);
-        if (!error) error = std::current_exception();
-        next = n;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < t; ++k) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
 }
 
 std::string Place(const Result& res, const Route& route, double s) {
