@@ -2,7 +2,7 @@
 # refuses a link to one at or above its own place, so a back edge fails the configure step, and
 # tests/layers_test.py checks the same for every #include.
 set(PIPECLIMB_LAYERS core standards network pcf geometry robot kinematics mechanics dynamics
-    multibody verdicts records study survey scene3d render report cli)
+    multibody verdicts records study survey design scene3d render report cli)
 
 # pipeclimb_library(NAME SOURCES file... [DEPS layer...] [PRIVATE_LIBS lib...] [PUBLIC_LIBS lib...])
 # defines the static library pc_NAME for layer NAME.

@@ -22,9 +22,10 @@ add_executable(pipeclimb_tests
   verdicts/check_test.cpp
   dynamics/dynamics_test.cpp
   survey/survey_test.cpp
+  design/design_test.cpp
   scene3d/scene3d_test.cpp
   render/render_test.cpp)
-target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_scene3d TinyGLTF::TinyGLTF pc_survey pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
+target_link_libraries(pipeclimb_tests PRIVATE pc_report pc_render pc_scene3d TinyGLTF::TinyGLTF pc_design pc_survey pc_study pc_records pc_verdicts pc_dynamics pc_mechanics pc_pcf pc_kinematics pc_robot pc_geometry pc_network pc_standards pc_core Catch2::Catch2)
 target_include_directories(pipeclimb_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pipeclimb_tests PRIVATE
   PIPECLIMB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -47,6 +48,11 @@ if(NOT PIPECLIMB_SANITIZE)
     $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
   set_tests_properties(report_browser PROPERTIES LABELS heavy COST 60)
 endif()
+# Design sweeps in pieces: shards (--shard, Slurm's array variables, GNU parallel) merged equal
+# the run in one piece; a killed shard resumes; every error's message and exit code.
+add_test(NAME design_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design/design_shards_test.sh
+  $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+set_tests_properties(design_shards PROPERTIES COST 40)
 add_test(NAME layer_order COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
 # The multibody engine's tests: a paper traverse each, so label "heavy": not run under the
 # sanitizers, so not built there either.

@@ -3,8 +3,9 @@
 # start without loading OpenCV and OSMesa (docs/design.md).
 pipeclimb_library(cli
   SOURCES common.cpp options.cpp info.cpp export.cpp paths.cpp robot_cmd.cpp check.cpp envelope.cpp
-          simulate.cpp import_cmd.cpp survey_cmd.cpp pictures.cpp
+          simulate.cpp import_cmd.cpp survey_cmd.cpp design_cmd.cpp pictures.cpp
   DEPS core network pcf geometry robot kinematics mechanics dynamics multibody verdicts records study survey
+       design
        scene3d
   PUBLIC_LIBS CLI11::CLI11)
 target_compile_definitions(pc_cli PRIVATE PIPECLIMB_VERSION="${PROJECT_VERSION}")

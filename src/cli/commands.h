@@ -10,6 +10,10 @@
 namespace pipeclimb::survey {
 struct Result;
 }
+namespace pipeclimb::design {
+struct Plan;
+struct VariantResult;
+}  // namespace pipeclimb::design
 
 namespace pipeclimb::cli {
 
@@ -40,7 +44,12 @@ void SetupImport(CLI::App& app, Runner* run);
 using SurveyPictures =
     std::function<std::vector<std::string>(const survey::Result&, const std::string& dir)>;
 void SetupSurvey(CLI::App& app, Runner* run, SurveyPictures pictures = {});
-/// Does this `survey` command line ask for pictures (--out)?
-bool SurveyDraws(int argc, char** argv);
+/// Does this `survey` or `design` command line ask for pictures (--out)?
+bool OutGiven(int argc, char** argv);
+/// Draws a design's charts and page into a folder (pipeclimb-pictures passes them; pipeclimb
+/// forwards `design --out` to it).
+using DesignPictures = std::function<void(
+    const design::Plan&, const std::vector<design::VariantResult>&, const std::string& dir)>;
+void SetupDesign(CLI::App& app, Runner* run, DesignPictures pictures = {});
 
 }  // namespace pipeclimb::cli

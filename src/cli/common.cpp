@@ -1,5 +1,6 @@
 #include "cli/common.h"
 
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -167,6 +168,40 @@ std::vector<double> ParseMuOption(const std::string& mu, double sweep_deg) {
     start = comma + 1;
   }
   return out;
+}
+
+void AddSweepOptions(CLI::App* sub, SweepOptions* opt, const std::string& mu_help,
+                     const std::string& json_help, const std::string& csv_help) {
+  sub->add_option("--mu", opt->mu, mu_help);
+  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
+      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
+  sub->add_option("--step-mm", opt->step_mm,
+                  "Initial search spacing along each route, mm (default 5; results do not "
+                  "depend on it)")
+      ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
+  sub->add_option("--jobs", opt->jobs, "Threads (default 0: every core; the result is the same)")
+      ->check(Whole(0, 256));
+  sub->add_flag("--json", opt->json, json_help);
+  sub->add_flag("--csv", opt->csv, csv_help);
+}
+
+void PrintRecord(const SweepOptions& opt, const std::function<std::string(int)>& encode,
+                 const files::OutputDir* out, const std::string& stem,
+                 const std::function<void(const std::string&)>& draw) {
+  const int shown = opt.json ? 0 : opt.csv ? 1 : 2;
+  if (!out) {
+    std::cout << encode(shown);
+    return;
+  }
+  const std::array<std::string, 3> text = {encode(0), encode(1), encode(2)};
+  out->Build([&](const std::string& tmp) {
+    files::WriteFileAtomic(tmp + "/" + stem + ".json", text[0]);
+    files::WriteFileAtomic(tmp + "/" + stem + ".csv", text[1]);
+    files::WriteFileAtomic(tmp + "/" + stem + ".txt", text[2]);
+    PC_DEMAND(static_cast<bool>(draw), "--out runs in pipeclimb-pictures");
+    draw(tmp);
+  });
+  std::cout << text[shown];
 }
 
 }  // namespace pipeclimb::cli

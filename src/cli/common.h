@@ -30,6 +30,25 @@ std::string PcfFlag(const std::string& option);
 /// The built-in MPC-III, or the robot file given with --robot (throws InputError).
 robot::Robot LoadRobotOption(const std::string& path);
 
+/// The options of commands that judge many orientations of many routes (survey, design): --mu
+/// (`mu_help` says its default), --sweep, --step-mm, --jobs, --json and --csv.
+struct SweepOptions {
+  std::string mu;
+  double sweep_deg = 0;
+  double step_mm = 5;
+  int jobs = 0;
+  bool json = false, csv = false;
+};
+void AddSweepOptions(CLI::App* sub, SweepOptions* opt, const std::string& mu_help,
+                     const std::string& json_help, const std::string& csv_help);
+
+/// A record in its three encodings (`encode(0)` JSON, 1 CSV, 2 text): prints the one the options
+/// ask for; with `out`, also writes STEM.json, STEM.csv and STEM.txt (the same bytes) and what
+/// `draw(folder)` adds into the folder, swapped in whole. --json with --csv is an InputError.
+void PrintRecord(const SweepOptions& opt, const std::function<std::string(int)>& encode,
+                 const files::OutputDir* out, const std::string& stem,
+                 const std::function<void(const std::string&)>& draw);
+
 /// --wall and --tolerance-mm: how a study measures the wall.
 struct WallOptions {
   std::string wall = "auto";  ///< auto | mesh

@@ -6,6 +6,7 @@
 #include "core/files.h"
 #ifdef PIPECLIMB_PICTURES
 #include "render/render.h"
+#include "report/report.h"
 #endif
 
 #ifndef PIPECLIMB_VERSION
@@ -18,7 +19,8 @@ int main(int argc, char** argv) {
   // The commands that draw run in pipeclimb-pictures (commands.h).
   if (argc >= 2 &&
       (std::string_view(argv[1]) == "render" || std::string_view(argv[1]) == "report" ||
-       (std::string_view(argv[1]) == "survey" && SurveyDraws(argc, argv))))
+       ((std::string_view(argv[1]) == "survey" || std::string_view(argv[1]) == "design") &&
+        OutGiven(argc, argv))))
     return RunPictures(argc, argv);
 #endif
   // Before any thread starts: SIGINT/SIGTERM/SIGHUP remove temporary outputs, then exit.
@@ -51,8 +53,15 @@ int main(int argc, char** argv) {
     pipeclimb::render::WriteSurveyOverview(r, dir + "/overview.png");
     return std::vector<std::string>{"overview.png"};
   });
+  SetupDesign(
+      app, &run,
+      [](const pipeclimb::design::Plan& plan,
+         const std::vector<pipeclimb::design::VariantResult>& results, const std::string& dir) {
+        pipeclimb::report::WriteDesignPage(plan, results, dir, PIPECLIMB_VERSION);
+      });
 #else
   SetupSurvey(app, &run);
+  SetupDesign(app, &run);
 #endif
   try {
     app.parse(argc, argv);

@@ -20,11 +20,7 @@ namespace {
 struct SurveyOptions {
   std::vector<std::string> files;
   std::string robot;
-  std::string mu = "all";
-  double sweep_deg = 0;
-  double step_mm = verdicts::kDefaultStepMm;
-  int jobs = 0;
-  bool json = false, csv = false;
+  SweepOptions sweep{"all"};
   std::string out;
   std::string pipeline = "all";
   std::string schedule = "40";
@@ -48,10 +44,11 @@ pcf::Opening ParseOpening(const std::string& v) {
 }
 
 int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
-  if (opt.json && opt.csv)
+  const SweepOptions& sw = opt.sweep;
+  if (sw.json && sw.csv)
     throw InputError("command line", {}, "--json", "--json and --csv cannot both be given");
   const std::vector<double> mus =
-      ParseMuOption(opt.mu == "all" && opt.sweep_deg > 0 ? "" : opt.mu, opt.sweep_deg);
+      ParseMuOption(sw.mu == "all" && sw.sweep_deg > 0 ? "" : sw.mu, sw.sweep_deg);
   const robot::Robot robot = LoadRobotOption(opt.robot);
   std::vector<std::string> inputs = opt.files;
   if (!opt.robot.empty()) inputs.push_back(opt.robot);
@@ -59,8 +56,8 @@ int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
   if (!opt.out.empty()) out.emplace(opt.out, "--out", inputs);
   survey::Options so;
   so.mus = mus;
-  so.step_mm = opt.step_mm;
-  so.threads = opt.jobs;
+  so.step_mm = sw.step_mm;
+  so.threads = sw.jobs;
   so.study = opt.wall.ToStudy();
   so.study.pcf.pipeline = opt.pipeline;
   so.study.pcf.schedule = opt.schedule;
@@ -89,26 +86,14 @@ int RunSurvey(const SurveyOptions& opt, const SurveyPictures& pictures) {
     }
     return os.str();
   };
-  const int shown = opt.json ? 0 : opt.csv ? 1 : 2;
-  if (out) {
-    const std::array<std::string, 3> text = {encode(0), encode(1), encode(2)};
-    out->Build([&](const std::string& tmp) {
-      files::WriteFileAtomic(tmp + "/survey.json", text[0]);
-      files::WriteFileAtomic(tmp + "/survey.csv", text[1]);
-      files::WriteFileAtomic(tmp + "/survey.txt", text[2]);
-      PC_DEMAND(static_cast<bool>(pictures), "survey --out runs in pipeclimb-pictures");
-      pictures(r, tmp);
-    });
-    std::cout << text[shown];
-  } else {
-    std::cout << encode(shown);
-  }
+  PrintRecord(sw, encode, out ? &*out : nullptr, "survey",
+              [&](const std::string& dir) { pictures(r, dir); });
   return r.components_covered == static_cast<int>(r.components.size()) ? kOk : kCheckFailed;
 }
 
 }  // namespace
 
-bool SurveyDraws(int argc, char** argv) {
+bool OutGiven(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--") return false;  // positionals only from here
@@ -126,18 +111,9 @@ void SetupSurvey(CLI::App& app, Runner* run, SurveyPictures pictures) {
       "cover the most; exit 0 all covered, 1 not");
   sub->add_option("pcf", opt->files, "PCF files of the plant")->required();
   sub->add_option("--robot", opt->robot, "Robot file (default: the built-in MPC-III)");
-  sub->add_option("--mu", opt->mu,
-                  "Orientations: \"all\" (default, 0..119 at 1°) or degrees, comma-separated");
-  sub->add_option("--sweep", opt->sweep_deg, "Sweep one 120° period at this step, degrees")
-      ->check(Decimal(0.1, 120, End::kClosed, End::kClosed, "deg"));
-  sub->add_option("--step-mm", opt->step_mm,
-                  "Initial search spacing along each route, mm (default 5; results do not "
-                  "depend on it)")
-      ->check(Decimal(0.05, 1e5, End::kClosed, End::kClosed, "mm"));
-  sub->add_option("--jobs", opt->jobs, "Threads (default 0: every core; the result is the same)")
-      ->check(Whole(0, 256));
-  sub->add_flag("--json", opt->json, "JSON (pipeclimb-survey/1)");
-  sub->add_flag("--csv", opt->csv, "CSV, one row per component");
+  AddSweepOptions(sub, &opt->sweep,
+                  "Orientations: \"all\" (default, 0..119 at 1°) or degrees, comma-separated",
+                  "JSON (pipeclimb-survey/1)", "CSV, one row per component");
   sub->add_option("--out", opt->out,
                   "Also write survey.json, survey.csv, survey.txt and overview.png (the line in "
                   "3-D coloured by coverage, launch points and where each route stops) into "

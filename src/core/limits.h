@@ -29,5 +29,7 @@ inline constexpr double kMaxCenterlineSamples = 5e6;
 inline constexpr double kMaxRenderPixels = 4e9;
 /// Integrator steps of one simulation (its time limit / the step).
 inline constexpr double kMaxSimulationSteps = 4e6;
+/// Variants of one `design` plan (a grid's product of values, or --samples).
+inline constexpr std::size_t kMaxDesignVariants = 1000000;
 
 }  // namespace pipeclimb::limits

@@ -14,12 +14,11 @@
 #include "core/errors.h"
 #include "core/files.h"
 #include "core/format.h"
+#include "render/canvas.h"
 #include "render/png_write.h"
 
 namespace pipeclimb::render {
 namespace {
-
-const char* kFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 
 cv::Scalar Bgr(const std::array<uint8_t, 3>& c) { return cv::Scalar(c[2], c[1], c[0]); }
 
@@ -27,28 +26,6 @@ std::string TickLabel(double v, double step) {
   int dec = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
   return format::Fixed(std::abs(v) < 0.5 * step * 1e-6 ? 0.0 : v, dec);
 }
-
-// A white image with DejaVu text: the drawing surface of every chart.
-struct Canvas {
-  cv::Mat img;
-  cv::Ptr<cv::freetype::FreeType2> ft;
-  Canvas(int w, int h) : img(h, w, CV_8UC3, cv::Scalar(255, 255, 255)) {
-    if (!std::filesystem::exists(kFont))
-      throw std::runtime_error(std::string("font not found: ") + kFont);
-    ft = cv::freetype::createFreeType2();
-    ft->loadFontData(kFont, 0);
-  }
-  int Width(const std::string& s, double size) const {
-    int base = 0;
-    return ft->getTextSize(s, static_cast<int>(size), -1, &base).width;
-  }
-  /// `align`: 0 left, 1 centred, 2 right of `org` (the text's baseline).
-  void Text(const std::string& s, cv::Point org, double size, cv::Scalar col, int align = 0) {
-    if (align == 1) org.x -= Width(s, size) / 2;
-    if (align == 2) org.x -= Width(s, size);
-    ft->putText(img, s, org, static_cast<int>(size), col, -1, cv::LINE_AA, true);
-  }
-};
 
 // The font size at which a text `width` px wide at `size` fits in `room` px (never larger).
 double FitSize(int width, double size, double room) {

@@ -20,6 +20,10 @@
 namespace pipeclimb::study {
 class Study;
 }
+namespace pipeclimb::design {
+struct Plan;
+struct VariantResult;
+}  // namespace pipeclimb::design
 
 namespace pipeclimb::render {
 
@@ -130,6 +134,13 @@ struct MarginAlong {
 };
 MarginAlong SmallestMargins(const network::Route& route, const robot::Robot& robot,
                             const mechanics::OrientationEnvelope& envelope);
+
+/// A design sweep's feasible-region charts (docs/formats.md "design"): charts/feasible_A_B.png
+/// for each pair of varied fields (charts/feasible_A.png for one), 1000 px wide. Returns the
+/// files written, relative to `dir`. Throws OutputError when one cannot be written.
+std::vector<std::string> WriteDesignCharts(const design::Plan& plan,
+                                           const std::vector<design::VariantResult>& results,
+                                           const std::string& dir);
 
 /// The charts alone (part of RenderNetwork when options.charts).
 void WriteNetworkCharts(const Scene& scene, const RenderOptions& options, RenderOutputs* out);

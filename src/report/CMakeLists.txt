@@ -21,10 +21,10 @@ configure_file(${_web}/node_modules/three/LICENSE ${CMAKE_CURRENT_BINARY_DIR}/th
                COPYONLY)
 embed_text_files(${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp
   NAMESPACE pipeclimb::report::embedded
-  FILES ${_t}/index.mustache ${_t}/network.mustache ${_t}/cover.mustache ${_t}/style.css ${_bundle}
+  FILES ${_t}/index.mustache ${_t}/network.mustache ${_t}/cover.mustache ${_t}/design.mustache ${_t}/style.css ${_bundle}
         ${CMAKE_CURRENT_BINARY_DIR}/three_license.txt)
 find_package(OpenSSL REQUIRED)
-pipeclimb_library(report SOURCES report.cpp page.cpp paper.cpp pdf.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp
+pipeclimb_library(report SOURCES report.cpp page.cpp paper.cpp pdf.cpp design_page.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_templates.cpp
   DEPS core network geometry robot kinematics mechanics dynamics multibody verdicts records study
-       survey scene3d render
+       survey design scene3d render
   PRIVATE_LIBS OpenSSL::Crypto)

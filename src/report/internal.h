@@ -18,7 +18,8 @@
 namespace pipeclimb::report::embedded {
 std::string_view index_mustache();
 std::string_view network_mustache();
-std::string_view cover_mustache();  ///< report --pdf's first page
+std::string_view cover_mustache();   ///< report --pdf's first page
+std::string_view design_mustache();  ///< design --out's page
 std::string_view style_css();
 std::string_view view3d_js();          ///< web/src/view3d.js bundled with three.js
 std::string_view three_license_txt();  ///< three.js's MIT licence
@@ -64,7 +65,6 @@ struct PdfCover {
   std::string version, robot, summary;
   std::vector<std::tuple<std::string, std::uintmax_t, std::string>> inputs;  ///< file, bytes, sha
 };
-/// The SHA-256 of a file, lower-case hex. Throws InputError when it cannot be read.
 /// Prints the cover and `pages` (paths relative to `dir`) with Chromium and joins them into
 /// dir/report.pdf. Throws OutputError when a page cannot be printed.
 void PrintPdf(const std::filesystem::path& dir, const std::vector<std::string>& pages,

@@ -9,6 +9,11 @@
 
 #include "robot/robot.h"
 
+namespace pipeclimb::design {
+struct Plan;
+struct VariantResult;
+}  // namespace pipeclimb::design
+
 namespace pipeclimb::report {
 
 struct ReportOptions {
@@ -41,5 +46,10 @@ ReportResult WriteReport(const robot::Robot& robot, const ReportOptions& options
 
 /// A folder name for a network file that cannot leave --out: [a-z0-9_-] only.
 std::string Slug(const std::string& path);
+
+/// A design sweep's page into `dir` (docs/formats.md "design"): index.html and style.css, with
+/// the feasible-region charts (render::WriteDesignCharts). Throws OutputError.
+void WriteDesignPage(const design::Plan& plan, const std::vector<design::VariantResult>& results,
+                     const std::string& dir, const std::string& version);
 
 }  // namespace pipeclimb::report

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "network/route.h"
 #include "network/spec.h"
@@ -26,6 +27,12 @@ inline network::Route BuildRoute(const std::string& text) {
 
 inline std::string SourcePath(const std::string& rel) {
   return std::string(PIPECLIMB_SOURCE_DIR) + "/" + rel;
+}
+
+inline std::vector<std::string> SourcePaths(const std::vector<std::string>& rel) {
+  std::vector<std::string> out;
+  for (const auto& r : rel) out.push_back(SourcePath(r));
+  return out;
 }
 
 }  // namespace pipeclimb::testing

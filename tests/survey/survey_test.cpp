@@ -20,12 +20,10 @@ namespace {
 
 survey::Result Run(const std::vector<std::string>& rel, const robot::Robot& robot,
                    std::vector<double> mus = {0, 30, 60, 90}) {
-  std::vector<std::string> files;
-  for (const auto& r : rel) files.push_back(SourcePath(r));
   survey::Options o;
   o.mus = std::move(mus);
   o.threads = 2;
-  return survey::Survey(files, robot, o);
+  return survey::Survey(pipeclimb::testing::SourcePaths(rel), robot, o);
 }
 
 robot::Robot Slippery() {
