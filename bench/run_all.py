@@ -162,6 +162,16 @@ def main():
         secs, mb = timed([cli, "report", *nets, "--out", tmp / "report"])
         row("report (main job)", "six networks, both cores (`report networks/*.json --out DIR`)", secs, 60.0,
             ", %.0f MB" % mb)
+        # A design sweep: 1,000 variants (stroke x module length x spring rate, 10 values each)
+        # x the six shipped networks, every 10° (design's default), both cores.
+        design = ["design", *nets, "--vary", "stroke_mm=4:22:2", "--vary", "module_length_mm=100:190:10",
+                  "--vary", "spring_rate_n_per_mm=10:28:2", "--json"]
+        secs, mb = timed([cli, *design])
+        per_variant = secs * (os.cpu_count() or 1) / 1000
+        row("design sweep", "1,000 variants (stroke × module length × spring rate) × the six networks, 12 "
+            "rolls each, both cores (`design networks/*.json --vary ... x3`)", secs, 300.0,
+            ", %.2f core-s per variant (%.0f ms per variant and network), %.0f MB"
+            % (per_variant, 1e3 * per_variant / len(nets), mb))
         # The paper page's 3-D view in headless chromium (WebGL on SwiftShader): median of 5 loads.
         out = subprocess.run(["node", str(ROOT / "bench/page_interactive.mjs"),
                               str(tmp / "report/mpc3-paper/index.html"), "5"], cwd=ROOT,

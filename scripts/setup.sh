@@ -12,6 +12,7 @@ packages=(
   libcli11-dev catch2 nlohmann-json3-dev libkainjow-mustache-dev fonts-dejavu-core
   libbenchmark-dev libembree-dev chromium clang-format
   libbullet-dev libtinygltf-dev libssl-dev poppler-utils
+  slurm-wlm munge parallel
 )
 missing=()
 # Node.js and npm (for web/): Debian's, unless a node with npm is already there.

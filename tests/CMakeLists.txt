@@ -53,6 +53,14 @@ endif()
 add_test(NAME design_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design/design_shards_test.sh
   $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
 set_tests_properties(design_shards PROPERTIES COST 40)
+# On a real Slurm: a single-node cluster started for the test (slurm-wlm, munge), the array job
+# and its merge submitted by scripts/slurm/submit-design.sh; skipped (77, saying why) where the
+# daemons cannot run. Not under the sanitizers (the same program as design_shards, in jobs).
+if(NOT PIPECLIMB_SANITIZE)
+  add_test(NAME design_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design/slurm_test.sh
+    $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(design_slurm PROPERTIES LABELS heavy SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()
 add_test(NAME layer_order COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.py ${PROJECT_SOURCE_DIR})
 # The multibody engine's tests: a paper traverse each, so label "heavy": not run under the
 # sanitizers, so not built there either.

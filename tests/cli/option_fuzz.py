@@ -57,6 +57,9 @@ COMMANDS = {
     "report": (["report", "NET", "--out", "OUT/rep", "--frames", "1"],
                ["--jobs", "--render-mu", "--frames", "--mu", "--video-seconds"]),
     "import": (["import", "PCF", "-o", "OUT/n.json"], ["--tolerance-mm", "--schedule"]),
+    # --samples is left out: a million variants is a valid (cluster-sized) plan, not a bad value.
+    "design": (["design", "NET", "--vary", "stroke_mm=10:16:3", "--json", "--results", "OUT/d"],
+               ["--sweep", "--step-mm", "--jobs", "--seed", "--tolerance-mm", "--mu"]),
     "survey": (["survey", "PLANT", "--json", "--mu", "0", "--out", "OUT/s"],
                ["--mu", "--step-mm", "--jobs", "--pcf-tolerance-mm", "--tolerance-mm", "--schedule"]),
 }

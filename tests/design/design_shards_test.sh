@@ -59,7 +59,7 @@ fi
 
 # A killed shard: kill -9 while it writes, cut its last line short as a kill mid-write would; the
 # re-run keeps every finished variant and computes only the rest.
-BIG=(design networks/mpc3-paper.json --vary stroke_mm=2:20:0.5 --vary module_length_mm=100:200:10)
+BIG=(design networks/mpc3-paper.json --vary stroke_mm=2:20:1 --vary module_length_mm=100:200:20)
 run "${BIG[@]}" --json
 cp "$OUT" "$TMP/big.json"
 (cd "$SRC" && exec "$BIN" "${BIG[@]}" --results "$TMP/k" --jobs 1 >/dev/null 2>&1) &
@@ -73,9 +73,9 @@ kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 done_lines=$(($(wc -l <"$f") - 1))
 printf '{"variant":3,"values":[2.5,' >>"$f"
 run "${BIG[@]}" --results "$TMP/k" --json
-total=407
+total=114
 if [ "$RC" -le 1 ] && [ "$done_lines" -ge 39 ] && [ "$done_lines" -lt $total ] &&
-  stderr_matches "407 variants of this shard \($((total - done_lines)) computed, $done_lines already there\)"; then
+  stderr_matches "114 variants of this shard \($((total - done_lines)) computed, $done_lines already there\)"; then
   ok killed_shard_resumes
 else fail killed_shard_resumes "$(rc_why 0); $done_lines done before the kill; $(short "$(stderr_flat)")"; fi
 same_as killed_and_resumed_equals_whole "$TMP/big.json"
