@@ -62,6 +62,7 @@ def timed(cmd, repeat=1, cpus=None, stdout=subprocess.DEVNULL):
     """Best wall time (s) of `repeat` runs and the peak resident memory (MB) of the best."""
     best = None
     for _ in range(repeat):
+        os.sync()  # the files earlier rows wrote are on disk: their write-back is not timed here
         full = (["taskset", "-c", cpus] if cpus else []) + [str(c) for c in cmd]
         t = time.perf_counter()
         p = subprocess.Popen(full, cwd=ROOT, stdout=stdout, stderr=subprocess.DEVNULL)
@@ -182,9 +183,10 @@ def main():
             view["median_ms"] / 1e3, 2.0, " (best %.2f s)" % (view["best_ms"] / 1e3))
         glb_route = tmp / "meander1000.json"
         meander(1000, glb_route)
-        secs, mb = timed([cli, "export", glb_route, "--mesh", tmp / "meander1000.glb"])
+        secs, mb = timed([cli, "export", glb_route, "--mesh", tmp / "meander1000.glb"], repeat=3)
         row("GLB export", "1,000-fitting route (`bench/run_all.py` `meander`): route, bore mesh, the "
-            "traverse and envelope at μ 30, per-fitting verdicts, GLB written (`export --mesh F.glb`)",
+            "traverse and envelope at μ 30, per-fitting verdicts, GLB written (`export --mesh F.glb`), "
+            "best of 3 (the 70 MB file's write varies with the disk's state)",
             secs, 2.0, ", %.0f MB, %.1f MB file" % (mb, (tmp / "meander1000.glb").stat().st_size / 1e6))
         largest = ROOT.parent / "shared/data/pcf/stress-export_opps_teste2.pcf"
         if largest.exists():

@@ -330,6 +330,12 @@ Engine::Engine(const Plan& plan, const study::Options& options) : plan_(plan) {
 
 Engine::~Engine() = default;
 
+int Engine::Threads(int requested) const {
+  for (const auto& s : inputs_)
+    if (s->wall().UsesMesh()) return 1;
+  return requested;
+}
+
 VariantResult Engine::Evaluate(std::size_t v) const {
   VariantResult r;
   r.index = v;
@@ -530,7 +536,7 @@ ShardRun RunShard(const Plan& plan, const Engine& engine, const Shard& shard,
   }
   std::mutex m;
   size_t done = 0;
-  ParallelFor(todo.size(), threads, [&](size_t i) {
+  ParallelFor(todo.size(), engine.Threads(threads), [&](size_t i) {
     const VariantResult r = engine.Evaluate(todo[i]);
     const std::string line = ResultJson(r).dump() + "\n";
     std::lock_guard<std::mutex> lock(m);
@@ -546,7 +552,7 @@ std::vector<VariantResult> RunAll(const Plan& plan, const Engine& engine, int th
   std::vector<VariantResult> out(plan.variants.size());
   std::mutex m;
   size_t done = 0;
-  ParallelFor(out.size(), threads, [&](size_t v) {
+  ParallelFor(out.size(), engine.Threads(threads), [&](size_t v) {
     // Through the shard files' encoding, so a run in one piece and a merge read the same numbers.
     out[v] = ResultFrom(json::parse(ResultJson(engine.Evaluate(v)).dump()));
     std::lock_guard<std::mutex> lock(m);

@@ -105,6 +105,9 @@ class Engine {
   Engine(const Plan& plan, const study::Options& options);
   ~Engine();
   VariantResult Evaluate(std::size_t v) const;
+  /// The threads to use for `requested` (0: every core): one when an input's wall model queries
+  /// the bore mesh (--wall mesh), whose trees stay on one thread (as in verdicts::Check).
+  int Threads(int requested) const;
 
  private:
   const Plan& plan_;
