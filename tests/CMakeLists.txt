@@ -52,7 +52,9 @@ endif()
 # the run in one piece; a killed shard resumes; every error's message and exit code.
 add_test(NAME design_shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design/design_shards_test.sh
   $<TARGET_FILE:pipeclimb> ${PROJECT_SOURCE_DIR})
-set_tests_properties(design_shards PROPERTIES COST 40)
+# Heavy: under the sanitizers its ~40 design runs take ~9 minutes; the shard files' code is
+# covered there by design_test.cpp's in-process case.
+set_tests_properties(design_shards PROPERTIES LABELS heavy COST 40)
 # On a real Slurm: a single-node cluster started for the test (slurm-wlm, munge), the array job
 # and its merge submitted by scripts/slurm/submit-design.sh; skipped (77, saying why) where the
 # daemons cannot run. Not under the sanitizers (the same program as design_shards, in jobs).

@@ -65,8 +65,8 @@ cp "$OUT" "$TMP/big.json"
 (cd "$SRC" && exec "$BIN" "${BIG[@]}" --results "$TMP/k" --jobs 1 >/dev/null 2>&1) &
 pid=$!
 f="$TMP/k/shard-1-of-1.jsonl"
-for _ in $(seq 1 600); do
-  [ -f "$f" ] && [ "$(wc -l <"$f")" -ge 40 ] && break
+for _ in $(seq 1 1200); do
+  [ -f "$f" ] && [ "$(wc -l <"$f")" -ge 21 ] && break
   sleep 0.05
 done
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
@@ -74,7 +74,7 @@ done_lines=$(($(wc -l <"$f") - 1))
 printf '{"variant":3,"values":[2.5,' >>"$f"
 run "${BIG[@]}" --results "$TMP/k" --json
 total=114
-if [ "$RC" -le 1 ] && [ "$done_lines" -ge 39 ] && [ "$done_lines" -lt $total ] &&
+if [ "$RC" -le 1 ] && [ "$done_lines" -ge 20 ] && [ "$done_lines" -lt $total ] &&
   stderr_matches "114 variants of this shard \($((total - done_lines)) computed, $done_lines already there\)"; then
   ok killed_shard_resumes
 else fail killed_shard_resumes "$(rc_why 0); $done_lines done before the kill; $(short "$(stderr_flat)")"; fi

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "study/study.h"
 #include "support/test_networks.h"
@@ -216,4 +219,41 @@ TEST_CASE("The body size that fits NPS 8 and NPS 12 lies between the bore and th
     // One range, no holes.
     CHECK(pass.back() - pass.front() == Approx(2.5 * (pass.size() - 1)));
   }
+}
+
+TEST_CASE("Shards keep what they finished, drop a cut line, and merge into the whole run",
+          "[design]") {
+  // In process (the sanitizers run this; tests/design/design_shards_test.sh runs the program).
+  const design::Plan plan = StrokePlan({"networks/mpc3-paper.json"}, "stroke_mm=4:16:4", {0});
+  const design::Engine engine(plan, {});
+  auto json = [&](const design::Plan& p, const std::vector<design::VariantResult>& r) {
+    std::ostringstream os;
+    {
+      JsonWriter w(os);
+      design::WriteDesignJson(w, p, r);
+    }
+    return os.str();
+  };
+  const std::string whole = json(plan, design::RunAll(plan, engine, 1, {}));
+  const auto dir = std::filesystem::temp_directory_path() / "pipeclimb_design_shards";
+  std::filesystem::remove_all(dir);
+  design::ShardRun a = design::RunShard(plan, engine, {1, 2}, dir.string(), 1, {});
+  CHECK(a.variants == 2);  // variants 0 and 2 of 4
+  CHECK(a.computed == 2);
+  // A kill mid-write leaves a line cut short: dropped, and what was finished is kept.
+  { std::ofstream(a.file, std::ios::app) << R"({"variant":1,"values":[8)"; }
+  a = design::RunShard(plan, engine, {1, 2}, dir.string(), 1, {});
+  CHECK(a.computed == 0);
+  CHECK(a.reused == 2);
+  design::Plan merged;
+  CHECK_THROWS_AS(design::Merge(dir.string(), &merged), InputError);  // shard 2 is missing
+  a = design::RunShard(plan, engine, {2, 2}, dir.string(), 2, {});
+  CHECK(a.computed == 2);
+  const std::vector<design::VariantResult> r = design::Merge(dir.string(), &merged);
+  CHECK(json(merged, r) == whole);
+  // Another plan into the same files: refused.
+  const design::Plan other = StrokePlan({"networks/mpc3-paper.json"}, "stroke_mm=4:16:6", {0});
+  CHECK_THROWS_AS(design::RunShard(other, design::Engine(other, {}), {1, 2}, dir.string(), 1, {}),
+                  InputError);
+  std::filesystem::remove_all(dir);
 }
