@@ -39,8 +39,6 @@ InputError CommandLine(const std::string& option, const std::string& message) {
   return InputError("command line", {}, option, message);
 }
 
-std::optional<double> Number(const std::string& s) { return text::ParseDecimal(s); }
-
 std::string RobotJson(const robot::Robot& r) {
   std::ostringstream os;
   {
@@ -176,7 +174,7 @@ Axis ParseVary(const std::string& text, bool sampled) {
                       "\"" + text::Shown(text) + "\" is not a range (allowed: " + allowed + ")");
   std::vector<double> v;
   for (const auto& part : parts) {
-    const auto x = Number(part);
+    const auto x = text::ParseDecimal(part);
     if (!x)
       throw CommandLine("--vary", "\"" + text::Shown(part) + "\" in \"" + text::Shown(text) +
                                       "\" is not a number (allowed: " + allowed + ")");
@@ -697,6 +695,14 @@ Summary Summarise(const Plan& plan, const std::vector<VariantResult>& results) {
   return s;
 }
 
+std::string LimitText(const Plan& plan, const VariantResult& r) {
+  if (!r.invalid.empty()) return "no robot: " + r.invalid;
+  if (const auto l = r.Limit()) return Describe(plan, *l);
+  for (const auto& in : r.inputs)
+    if (!in.error.empty()) return in.error;
+  return "";
+}
+
 std::string Describe(const Plan& plan, const Place& p) {
   const std::string net = p.input >= 0 && p.input < static_cast<int>(plan.inputs.size())
                               ? fs::path(plan.inputs[p.input]).stem().string()
@@ -886,19 +892,7 @@ void WriteDesignText(std::ostream& os, const Plan& plan,
     row.push_back(std::to_string(r.Passes()) + "/" + std::to_string(plan.inputs.size()));
     row.push_back(r.invalid.empty() ? format::Fixed(r.BandDeg(), 1) : "-");
     row.push_back(r.Pass() ? format::Fixed(r.Margin(), 3) : "-");
-    std::string why;
-    if (!r.invalid.empty())
-      why = "no robot: " + r.invalid;
-    else if (const auto l = r.Limit())
-      why = Describe(plan, *l);
-    else {
-      for (const auto& in : r.inputs)
-        if (!in.error.empty()) {
-          why = in.error;
-          break;
-        }
-    }
-    row.push_back(why);
+    row.push_back(LimitText(plan, r));
     t.Add(row);
   }
   t.Print(os);

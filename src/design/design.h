@@ -169,6 +169,9 @@ void WriteDesignText(std::ostream& os, const Plan& plan, const std::vector<Varia
 
 /// "stroke, mpc3-paper route[3] elbow" for a limit (the input by its file's stem).
 std::string Describe(const Plan& plan, const Place& p);
+/// Why a variant is limited, for people: "no robot: ..." for values that make no robot, else
+/// Describe() of its limit, else an input's error ("" when nothing limits it).
+std::string LimitText(const Plan& plan, const VariantResult& r);
 /// The axis field's short name: "stroke_mm" for "geometry.stroke_mm".
 std::string ShortName(const std::string& field);
 

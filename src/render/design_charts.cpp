@@ -37,7 +37,7 @@ cv::Scalar VariantColor(const design::VariantResult& r) {
 
 // What limits a failing variant, short: "stroke route[3] elbow" (with the input's name when the
 // plan has several).
-std::string LimitText(const design::Plan& plan, const design::VariantResult& r) {
+std::string ShortLimit(const design::Plan& plan, const design::VariantResult& r) {
   if (!r.invalid.empty()) return "no robot";
   const auto l = r.Limit();
   if (!l) {
@@ -113,9 +113,6 @@ void DrawPlane(const design::Plan& plan, const std::vector<design::VariantResult
     }
     return w;
   };
-  struct Label {
-    cv::Rect box;
-  };
   std::vector<cv::Rect> placed;
   auto place_label = [&](const std::string& s, cv::Point at) {
     const double size = 13 * scale;
@@ -162,7 +159,7 @@ void DrawPlane(const design::Plan& plan, const std::vector<design::VariantResult
         if (dj == 1) cv::line(img, {r.x, r.y}, {r.x + r.width, r.y}, cv::Scalar(0, 0, 0), thick);
         if (!pass && (di != 0 || dj != 0))
           labels.push_back(
-              {{r.x + r.width / 2, r.y + r.height / 2}, LimitText(plan, *worst(cell))});
+              {{r.x + r.width / 2, r.y + r.height / 2}, ShortLimit(plan, *worst(cell))});
       }
     }
     // One field: every run of failing values with one limit is labelled at its middle.
@@ -177,7 +174,7 @@ void DrawPlane(const design::Plan& plan, const std::vector<design::VariantResult
       };
       for (const auto& [ij, cell] : cells) {
         const design::VariantResult* w = worst(cell);
-        const std::string t = w->Pass() ? "" : LimitText(plan, *w);
+        const std::string t = w->Pass() ? "" : ShortLimit(plan, *w);
         if (!run.empty() && run.back().second != t) flush();
         run.push_back({ij.first, t});
       }
@@ -205,7 +202,7 @@ void DrawPlane(const design::Plan& plan, const std::vector<design::VariantResult
       for (size_t i = 0; i < k; ++i) boundary |= near[i].second->r->Pass();
       if (boundary)
         labels.push_back(
-            {{static_cast<int>(X(p.x)), static_cast<int>(Y(p.y))}, LimitText(plan, *p.r)});
+            {{static_cast<int>(X(p.x)), static_cast<int>(Y(p.y))}, ShortLimit(plan, *p.r)});
     }
   }
   // Each limit labelled where it first meets the boundary, again where the boundary's limit

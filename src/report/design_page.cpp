@@ -84,18 +84,7 @@ void WriteDesignPage(const design::Plan& plan, const std::vector<design::Variant
     d.set("passes", std::to_string(r.Passes()) + "/" + std::to_string(plan.inputs.size()));
     d.set("band", r.invalid.empty() ? F(r.BandDeg(), 1) : "-");
     d.set("margin", r.Pass() ? F(r.Margin(), 3) : "-");
-    std::string why;
-    if (!r.invalid.empty())
-      why = r.invalid;
-    else if (const auto l = r.Limit())
-      why = design::Describe(plan, *l);
-    else
-      for (const auto& in : r.inputs)
-        if (!in.error.empty()) {
-          why = in.error;
-          break;
-        }
-    d.set("limit", why);
+    d.set("limit", design::LimitText(plan, r));
     rows.push_back(d);
   }
   page.set("rows", rows);
